@@ -1,0 +1,211 @@
+"""Drive cycles: the standard schedules shipped with evsim, and custom CSV files.
+
+A cycle is a speed schedule over time, optionally with road grade. The shipped
+cycles are 1 Hz CSV files under ``data/cycles/`` (provenance in
+``data/cycles/SOURCES.md``). Any CSV with a ``time_s`` column and one of
+``speed_mps`` / ``speed_kmh`` / ``speed_mph`` (and optionally ``grade_pct``)
+loads as a custom cycle; time need not be evenly spaced.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from .errors import EvsimInputError
+
+KMH_TO_MPS = 1.0 / 3.6
+MPH_TO_MPS = 0.44704
+
+SPEED_COLUMNS = {"speed_mps": 1.0, "speed_kmh": KMH_TO_MPS, "speed_mph": MPH_TO_MPS}
+
+#: Shipped cycles: name -> (title, where the schedule comes from).
+STANDARD_CYCLES: dict[str, tuple[str, str]] = {
+    "nedc": ("New European Driving Cycle (4 x ECE-15 + EUDC)", "UNECE R83/R101 segment tables"),
+    "ftp75": ("EPA FTP-75 (UDDS bags 1+2, bag 3 = first 505 s; soak omitted)",
+              "40 CFR 86 App. I, built from the UDDS"),
+    "udds": ("EPA Urban Dynamometer Driving Schedule (LA-4)", "US EPA schedule via FASTSim 2.1.5"),
+    "hwfet": ("EPA Highway Fuel Economy Test", "US EPA schedule via FASTSim 2.1.5"),
+    "us06": ("EPA US06 Supplemental FTP (high speed/acceleration)",
+             "US EPA schedule via FASTSim 2.1.5"),
+    "sc03": ("EPA SC03 Supplemental FTP (air conditioning)", "US EPA schedule via FASTSim 3"),
+    "wltc_class1": ("WLTC class 1 (Low1 + Medium1 + Low1)", "UNECE GTR 15 via JRC wltp"),
+    "wltc_class2": ("WLTC class 2", "UNECE GTR 15 via JRC wltp"),
+    "wltc_class3a": ("WLTC class 3a", "UNECE GTR 15 via JRC wltp"),
+    "wltc_class3b": ("WLTC class 3b", "UNECE GTR 15 via JRC wltp"),
+    "artemis_urban": ("Artemis urban (CADC)", "ARTEMIS project (Andre 2004) via carculator_utils"),
+    "artemis_road": ("Artemis rural road (CADC)",
+                     "ARTEMIS project (Andre 2004) via carculator_utils"),
+    "artemis_motorway130": ("Artemis motorway 130 km/h (CADC)",
+                            "ARTEMIS project (Andre 2004) via carculator_utils"),
+    "artemis_motorway150": ("Artemis motorway 150 km/h (CADC)",
+                            "ARTEMIS project (Andre 2004) via carculator_utils"),
+    "jc08": ("Japanese JC08", "MLIT regulatory values"),
+}
+
+
+@dataclass(frozen=True)
+class Cycle:
+    """A drive cycle: speed (and grade) against time.
+
+    Attributes
+    ----------
+    name : str
+        Short name (the shipped name, or the file's stem).
+    time_s : numpy.ndarray
+        Strictly increasing time from the start [s].
+    speed_mps : numpy.ndarray
+        Reference speed [m/s], >= 0.
+    grade_pct : numpy.ndarray or None
+        Road grade [%] (rise/run*100), or None for flat.
+    source : str
+        Where the schedule came from.
+    """
+
+    name: str
+    time_s: np.ndarray
+    speed_mps: np.ndarray
+    grade_pct: np.ndarray | None = None
+    source: str = ""
+    title: str = ""
+    extra: dict = field(default_factory=dict)
+
+    @property
+    def duration_s(self) -> float:
+        """Length of the schedule [s]."""
+        return float(self.time_s[-1] - self.time_s[0])
+
+    @property
+    def distance_km(self) -> float:
+        """Distance of the schedule by the trapezoidal rule [km]."""
+        return float(np.trapezoid(self.speed_mps, self.time_s) / 1000.0)
+
+    @property
+    def max_speed_kmh(self) -> float:
+        """Top speed of the schedule [km/h]."""
+        return float(np.max(self.speed_mps) * 3.6)
+
+    def resample(self, dt_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Time grid at ``dt_s`` from 0 to the end, with speed and grade interpolated linearly.
+
+        Returns
+        -------
+        time_s, speed_mps, grade_pct : numpy.ndarray
+        """
+        t0 = self.time_s[0]
+        n = int(np.floor(self.duration_s / dt_s + 1e-9)) + 1
+        t = np.arange(n) * dt_s
+        v = np.interp(t + t0, self.time_s, self.speed_mps)
+        g = (np.interp(t + t0, self.time_s, self.grade_pct) if self.grade_pct is not None
+             else np.zeros(n))
+        return t, v, g
+
+
+def list_cycles() -> list[str]:
+    """Names of the cycles that ship with evsim."""
+    return list(STANDARD_CYCLES)
+
+
+def _cycles_dir() -> Path:
+    return Path(str(resources.files("evsim") / "data" / "cycles"))
+
+
+def _numeric_column(df: pd.DataFrame, col: str, source: str) -> np.ndarray:
+    raw = df[col]
+    vals = pd.to_numeric(raw, errors="coerce").to_numpy(dtype=np.float64)
+    bad = ~np.isfinite(vals)
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise EvsimInputError(f"non-numeric or missing value in row {i + 2}", source=source,
+                              field=col, value=str(raw.iloc[i]))
+    return vals
+
+
+def read_cycle_csv(path: str | Path, *, name: str | None = None, source_note: str = "") -> Cycle:
+    """Read a cycle CSV (``time_s`` and one speed column; optional ``grade_pct``).
+
+    Raises
+    ------
+    EvsimInputError
+        Unreadable, empty or non-numeric file, NaN, negative speed or time, or
+        time that does not strictly increase.
+    """
+    src = str(path)
+    try:
+        df = pd.read_csv(path, skipinitialspace=True)
+    except pd.errors.EmptyDataError:
+        raise EvsimInputError("the file is empty", source=src) from None
+    except (OSError, UnicodeDecodeError, pd.errors.ParserError) as exc:
+        reason = str(exc).strip().splitlines()[0]
+        raise EvsimInputError(f"cannot read the file as CSV: {reason}", source=src) from None
+    df.columns = [str(c).strip() for c in df.columns]
+    if "time_s" not in df.columns:
+        raise EvsimInputError(f"missing column (found: {', '.join(df.columns)})", source=src,
+                              field="time_s")
+    speed_cols = [c for c in SPEED_COLUMNS if c in df.columns]
+    if not speed_cols:
+        raise EvsimInputError("missing speed column: need one of speed_mps, speed_kmh, "
+                              "speed_mph", source=src, field="speed")
+    if len(df) < 2:
+        raise EvsimInputError(f"need at least 2 rows, found {len(df)}", source=src,
+                              field="time_s")
+    t = _numeric_column(df, "time_s", src)
+    if t[0] < 0.0:
+        raise EvsimInputError("time must not be negative", source=src, field="time_s",
+                              value=float(t[0]))
+    dt = np.diff(t)
+    if np.any(dt <= 0.0):
+        i = int(np.argmax(dt <= 0.0))
+        raise EvsimInputError(f"time must strictly increase (row {i + 3} after "
+                              f"{t[i]:g})", source=src, field="time_s", value=float(t[i + 1]))
+    col = speed_cols[0]
+    v = _numeric_column(df, col, src) * SPEED_COLUMNS[col]
+    if np.any(v < 0.0):
+        i = int(np.argmax(v < 0.0))
+        raise EvsimInputError(f"speed must not be negative (row {i + 2})", source=src,
+                              field=col, value=float(df[col].iloc[i]))
+    grade = None
+    if "grade_pct" in df.columns:
+        grade = _numeric_column(df, "grade_pct", src)
+        if np.any(np.abs(grade) > 100.0):
+            i = int(np.argmax(np.abs(grade) > 100.0))
+            raise EvsimInputError("grade beyond +-100 % (45 degrees)", source=src,
+                                  field="grade_pct", value=float(grade[i]))
+    return Cycle(name=name or Path(path).stem, time_s=t, speed_mps=v, grade_pct=grade,
+                 source=source_note or src)
+
+
+def load_cycle(name_or_path: str | Path | Cycle) -> Cycle:
+    """Load a shipped cycle by name (see :func:`list_cycles`) or a cycle CSV by path.
+
+    Parameters
+    ----------
+    name_or_path : str, path or Cycle
+        ``"udds"``, ``"nedc"``, ... or the path of a CSV file.
+
+    Returns
+    -------
+    Cycle
+
+    Raises
+    ------
+    EvsimInputError
+        Unknown name, or a file that does not pass validation.
+    """
+    if isinstance(name_or_path, Cycle):
+        return name_or_path
+    s = str(name_or_path)
+    key = s.lower()
+    if key in STANDARD_CYCLES:
+        title, src = STANDARD_CYCLES[key]
+        c = read_cycle_csv(_cycles_dir() / f"{key}.csv", name=key, source_note=src)
+        return Cycle(c.name, c.time_s, c.speed_mps, c.grade_pct, src, title)
+    p = Path(s)
+    if not p.is_file():
+        raise EvsimInputError(f"unknown cycle: not a shipped cycle ({', '.join(STANDARD_CYCLES)})"
+                              " nor a file", source=s, field="cycle")
+    return read_cycle_csv(p)

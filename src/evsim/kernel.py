@@ -1,0 +1,328 @@
+"""The forward simulation kernel: one compiled loop composing the physics blocks.
+
+The loop follows the paper's Figure 1 at every time step:
+
+1. drive cycle -> **driver** (PI, eq 6) -> accelerator / brake commands;
+2. **electric machine** torque demand (eq 11) from the torque envelope, and the
+   **braking strategy** (eq 4-5, 7-10, Figure 6): series split of the brake
+   command between regeneration and friction;
+3. **transmission** (eq 21): tractive force at the wheels;
+4. **longitudinal dynamics** (eq 23-26, 28, or coast-down): acceleration and the
+   new speed;
+5. electrical side: machine + inverter efficiency maps, **auxiliaries** (eq 12),
+   and the **battery** (eq 13-18): current, voltage, RC state, SoC. Battery
+   power limits at the cut-off voltages cut traction or regeneration back.
+
+Nothing is allocated per step: the caller passes preallocated output arrays.
+Power terms use the mean speed over the step, ``(v_k + v_k+1)/2``, so that the
+integrated energy terms add up exactly to the change of kinetic energy and the
+energy audit closes to round-off.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from .physics.auxiliaries import aux_power_demand_w
+from .physics.battery import (
+    cell_current_from_power_a,
+    cell_power_limits_w,
+    effective_current_a,
+    pack_current_a,
+    pack_voltage_v,
+    polarisation_voltage_step_v,
+    soc_step,
+    terminal_voltage_v,
+)
+from .physics.braking import (
+    available_regen_command,
+    brake_force_n,
+    max_braking_force_n,
+    regen_deceleration_factor,
+    regen_motor_torque_nm,
+    regen_soc_factor,
+    regen_speed_factor,
+    regen_torque_limit_nm,
+    series_brake_split,
+)
+from .physics.driver import pi_driver_step, split_pedal_commands
+from .physics.dynamics import (
+    aerodynamic_drag_n,
+    coastdown_force_n,
+    grade_angle_rad,
+    grade_resistance_n,
+    rolling_resistance_coefficient,
+    rolling_resistance_n,
+)
+from .physics.machine import (
+    electrical_power_w,
+    motor_torque_demand_nm,
+    rpm_from_radps,
+    torque_envelope_nm,
+)
+from .physics.transmission import motor_speed_radps, tractive_force_n
+from .tables import find_interval, interp1_col, interp2
+from .vehicle import (
+    P_AREA,
+    P_CAP,
+    P_CD,
+    P_CD_A,
+    P_CD_B,
+    P_CD_C,
+    P_COAST,
+    P_CRR0,
+    P_CRR_VS,
+    P_DELTA,
+    P_ETA_12V,
+    P_ETA_COUL,
+    P_ETA_DCDC,
+    P_ETA_G,
+    P_G,
+    P_GEAR,
+    P_KI,
+    P_KP,
+    P_MASS,
+    P_NP,
+    P_NS,
+    P_PHI,
+    P_PMAX,
+    P_REGEN_DECEL,
+    P_REGEN_PMAX_MOTOR,
+    P_REGEN_SOC,
+    P_REGEN_U1,
+    P_REGEN_U2,
+    P_RHO,
+    P_RWHEEL,
+    P_TMAX,
+    P_VMAX,
+    P_VMIN,
+    P_WIND,
+    P_WMAX,
+)
+
+# Output channels (columns of the ``out`` array), one row per time step.
+CHANNELS = (
+    "speed_ref_mps", "speed_mps", "accel_mps2", "driver_command_pct", "accel_cmd",
+    "brake_cmd", "regen_brake_cmd", "friction_brake_cmd", "motor_torque_nm", "motor_speed_rpm",
+    "motor_mech_power_w", "motor_elec_power_w", "aux_power_w", "battery_power_w",
+    "battery_voltage_v", "battery_current_a", "soc", "tractive_force_n", "regen_force_n",
+    "friction_force_n", "aero_force_n", "rolling_force_n", "grade_force_n", "grade_pct",
+)
+(C_VREF, C_V, C_ACC, C_CMD, C_DA, C_DB, C_DBR, C_DBF, C_TQ, C_RPM, C_PMECH, C_PEL, C_PAUX,
+ C_PBAT, C_VBAT, C_IBAT, C_SOC, C_FT, C_FREG, C_FFRIC, C_FAERO, C_FROLL, C_FGRADE,
+ C_GRADE) = range(len(CHANNELS))
+N_CHANNELS = len(CHANNELS)
+
+# Energy accumulators [J], the ``acc`` array.
+ACCUMULATORS = (
+    "aero", "rolling", "grade", "inertia", "friction_brakes", "motor_inverter_losses",
+    "transmission_losses", "battery_losses", "auxiliaries", "traction", "regen",
+    "battery_out", "battery_in", "distance_m", "regen_wheel", "released_kinetic_potential",
+    "chemical",
+)
+(A_AERO, A_ROLL, A_GRADE, A_INERTIA, A_FRIC, A_MLOSS, A_TLOSS, A_BLOSS, A_AUX, A_TRAC, A_REGEN,
+ A_BOUT, A_BIN, A_DIST, A_REGEN_WHEEL, A_RELEASED, A_CHEM) = range(len(ACCUMULATORS))
+N_ACC = len(ACCUMULATORS)
+
+
+@njit(cache=True)
+def _map_efficiency(mm_t, mm_w, mm_eta, im_t, im_w, im_eta, torque_nm, speed_radps):
+    """Combined machine x inverter efficiency at an operating point (Figure 2A-B)."""
+    return (interp2(mm_t, mm_w, mm_eta, torque_nm, speed_radps)
+            * interp2(im_t, im_w, im_eta, torque_nm, speed_radps))
+
+
+@njit(cache=True)
+def run(p, mm_t, mm_w, mm_eta, im_t, im_w, im_eta, cell_soc, cell_tab, speed_ref_mps,
+        grade_pct, aux_extra_w, aux_device_w, dt_s, soc_start, out, acc):
+    """Simulate the whole schedule; fill ``out[n, N_CHANNELS]`` and ``acc[N_ACC]``.
+
+    Row k of ``out`` holds the state at the start of step k and the step's
+    powers and forces (the last row: the final state, zero power).
+    """
+    n = speed_ref_mps.shape[0]
+    mass = p[P_MASS]
+    g = p[P_G]
+    delta_m = p[P_DELTA] * mass
+    r = p[P_RWHEEL]
+    gear = p[P_GEAR]
+    eta_g = p[P_ETA_G]
+    n_cells = p[P_NS] * p[P_NP]
+    x_bmax = max_braking_force_n(mass, p[P_PHI], g)
+    aux_dev_hv_w = aux_power_demand_w(aux_device_w, p[P_ETA_DCDC], p[P_ETA_12V])
+
+    for j in range(N_ACC):
+        acc[j] = 0.0
+    v = speed_ref_mps[0]
+    integ = 0.0
+    soc = soc_start
+    v1 = 0.0
+
+    for k in range(n):
+        # ---- cell state at the start of the step (eq 13-17 inputs)
+        i_s, w_s = find_interval(cell_soc, soc)
+        ocv = interp1_col(cell_soc, cell_tab, i_s, w_s, 0)
+        r0 = interp1_col(cell_soc, cell_tab, i_s, w_s, 1)
+        r1 = interp1_col(cell_soc, cell_tab, i_s, w_s, 2)
+        c1 = interp1_col(cell_soc, cell_tab, i_s, w_s, 3)
+        src_v = ocv - v1
+        row = out[k]
+        for j in range(N_CHANNELS):
+            row[j] = 0.0
+        row[C_VREF] = speed_ref_mps[k]
+        row[C_V] = v
+        row[C_SOC] = soc
+        row[C_GRADE] = grade_pct[k]
+        if k == n - 1:
+            row[C_VBAT] = pack_voltage_v(terminal_voltage_v(ocv, r0, 0.0, v1), p[P_NS])
+            break
+
+        # ---- driver (eq 6): aim at the schedule's next point
+        err = speed_ref_mps[k + 1] - v
+        cmd, integ = pi_driver_step(err, integ, p[P_KP], p[P_KI], dt_s)
+        d_a, d_b = split_pedal_commands(cmd)
+
+        # ---- electric machine torque (eq 11) and braking strategy (eq 4-10)
+        w_m = motor_speed_radps(v, gear, r)
+        t_env = torque_envelope_nm(w_m, p[P_TMAX], p[P_PMAX], p[P_WMAX])
+        torque = motor_torque_demand_nm(t_env, d_a)
+        d_b_regen = 0.0
+        d_b_fric = 0.0
+        if d_b > 0.0:
+            t_lim = regen_torque_limit_nm(w_m, p[P_REGEN_PMAX_MOTOR], t_env)
+            em_avail = available_regen_command(t_lim, gear, eta_g, r, x_bmax)
+            em_avail *= regen_speed_factor(v * 3.6, p[P_REGEN_U1], p[P_REGEN_U2])
+            em_avail *= regen_deceleration_factor(x_bmax * d_b / mass, p[P_REGEN_DECEL])
+            em_avail *= regen_soc_factor(soc, p[P_REGEN_SOC])
+            d_b_regen, d_b_fric = series_brake_split(d_b, em_avail)
+        f_regen = brake_force_n(x_bmax, d_b_regen)
+        f_fric = brake_force_n(x_bmax, d_b_fric)
+        if f_regen > 0.0:
+            torque = -regen_motor_torque_nm(f_regen, r, gear, eta_g)
+
+        # ---- electrical demand, limited by the battery's cut-off voltages
+        eta_mi = 1.0
+        if torque != 0.0:
+            eta_mi = _map_efficiency(mm_t, mm_w, mm_eta, im_t, im_w, im_eta, torque, w_m)
+        p_aux = aux_dev_hv_w + aux_extra_w[k]
+        p_max_c, p_min_c = cell_power_limits_w(src_v, r0, p[P_VMIN], p[P_VMAX])
+        p_max = p_max_c * n_cells
+        p_min = p_min_c * n_cells
+        p_el = electrical_power_w(torque * w_m, eta_mi)
+        for _ in range(3):
+            if torque > 0.0 and p_el + p_aux > p_max:
+                avail = p_max - p_aux
+                torque = torque * max(avail, 0.0) / p_el
+                if torque > 0.0:
+                    eta_mi = _map_efficiency(mm_t, mm_w, mm_eta, im_t, im_w, im_eta, torque,
+                                             w_m)
+                p_el = electrical_power_w(torque * w_m, eta_mi)
+            elif torque < 0.0 and p_el + p_aux < p_min:
+                avail = p_min - p_aux  # most negative power the battery can take
+                scale = min(max(avail / p_el, 0.0), 1.0) if p_el < 0.0 else 0.0
+                moved = f_regen * (1.0 - scale)
+                f_regen -= moved
+                f_fric += moved
+                torque = -regen_motor_torque_nm(f_regen, r, gear, eta_g)
+                if torque < 0.0:
+                    eta_mi = _map_efficiency(mm_t, mm_w, mm_eta, im_t, im_w, im_eta, torque,
+                                             w_m)
+                p_el = electrical_power_w(torque * w_m, eta_mi)
+            else:
+                break
+
+        # ---- transmission (eq 21) and longitudinal dynamics (eq 23-26, 28)
+        f_t = tractive_force_n(torque, gear, eta_g, r) if torque > 0.0 else 0.0
+        angle = grade_angle_rad(grade_pct[k])
+        f_grade = grade_resistance_n(mass, g, angle)
+        if p[P_COAST] > 0.5:
+            f_road = coastdown_force_n(v, p[P_CD_A], p[P_CD_B], p[P_CD_C])
+            f_aero = p[P_CD_C] * v * v
+            f_roll = f_road - f_aero
+        else:
+            crr = rolling_resistance_coefficient(v, p[P_CRR0], p[P_CRR_VS])
+            f_roll = rolling_resistance_n(crr, mass, g, angle)
+            f_aero = aerodynamic_drag_n(p[P_RHO], p[P_AREA], p[P_CD], v, p[P_WIND])
+        if v <= 0.0 and f_t - f_grade <= f_roll:
+            f_roll_eff = max(f_t - f_grade, 0.0)  # static: rolling resistance never pushes back
+        else:
+            f_roll_eff = f_roll
+        accel = (f_t - f_regen - f_fric - f_aero - f_roll_eff - f_grade) / delta_m
+        v_next = v + accel * dt_s
+        if v_next < 0.0:
+            # The brakes (or resistances) stop the car within the step: the friction
+            # brake absorbs only what it takes to stop.
+            v_next = 0.0
+            accel = -v / dt_s
+            f_fric = f_t - f_regen - f_aero - f_roll_eff - f_grade - delta_m * accel
+        v_avg = 0.5 * (v + v_next)
+        w_avg = motor_speed_radps(v_avg, gear, r)
+        p_mech = torque * w_avg
+        p_el = electrical_power_w(p_mech, eta_mi) if torque != 0.0 else 0.0
+
+        # ---- battery (eq 13-18)
+        p_bat = p_el + p_aux
+        i_cell = cell_current_from_power_a(src_v, r0, p_bat / n_cells)
+        v_t = terminal_voltage_v(ocv, r0, i_cell, v1)
+        i_eff = effective_current_a(i_cell, p[P_ETA_COUL])
+        v1 = polarisation_voltage_step_v(v1, i_cell, r1, c1, dt_s)
+        soc = soc_step(soc, i_eff, p[P_CAP], dt_s)
+
+        # ---- record the step
+        row[C_ACC] = accel
+        row[C_CMD] = cmd
+        row[C_DA] = d_a
+        row[C_DB] = d_b
+        row[C_DBR] = f_regen / x_bmax
+        row[C_DBF] = f_fric / x_bmax
+        row[C_TQ] = torque
+        row[C_RPM] = rpm_from_radps(w_m)
+        row[C_PMECH] = p_mech
+        row[C_PEL] = p_el
+        row[C_PAUX] = p_aux
+        row[C_PBAT] = p_bat
+        row[C_VBAT] = pack_voltage_v(v_t, p[P_NS])
+        row[C_IBAT] = pack_current_a(i_cell, p[P_NP])
+        row[C_FT] = f_t
+        row[C_FREG] = f_regen
+        row[C_FFRIC] = f_fric
+        row[C_FAERO] = f_aero
+        row[C_FROLL] = f_roll_eff
+        row[C_FGRADE] = f_grade
+
+        # ---- energy accounting [J]
+        ds = v_avg * dt_s
+        acc[A_DIST] += ds
+        acc[A_AERO] += f_aero * ds
+        acc[A_ROLL] += f_roll_eff * ds
+        acc[A_GRADE] += f_grade * ds
+        acc[A_INERTIA] += delta_m * accel * ds
+        acc[A_FRIC] += f_fric * ds
+        acc[A_MLOSS] += (p_el - p_mech) * dt_s
+        if torque > 0.0:
+            acc[A_TLOSS] += (p_mech - f_t * v_avg) * dt_s
+            acc[A_TRAC] += p_el * dt_s
+        elif torque < 0.0:
+            acc[A_TLOSS] += (f_regen * v_avg + p_mech) * dt_s
+            acc[A_REGEN] -= p_el * dt_s
+            acc[A_REGEN_WHEEL] += f_regen * ds
+        acc[A_AUX] += p_aux * dt_s
+        if p_bat >= 0.0:
+            acc[A_BOUT] += p_bat * dt_s
+        else:
+            acc[A_BIN] -= p_bat * dt_s
+        chem = ocv * i_eff * n_cells
+        acc[A_CHEM] += chem * dt_s
+        acc[A_BLOSS] += (chem - p_bat) * dt_s
+        # kinetic + potential energy given up over the step (0 if the car gains energy)
+        released = -(delta_m * accel + f_grade) * ds
+        if released > 0.0:
+            acc[A_RELEASED] += released
+        v = v_next
+    return None
+
+
+def allocate(n_steps: int) -> tuple[np.ndarray, np.ndarray]:
+    """Output arrays for :func:`run`."""
+    return np.empty((n_steps, N_CHANNELS)), np.zeros(N_ACC)

@@ -1,0 +1,167 @@
+"""Longitudinal vehicle dynamics with grade and wind (section 2.2.7, eq 22-28).
+
+Beside the paper's road load (rolling resistance by eq 24 and 28, drag by eq 25)
+every vehicle may use the coast-down form ``F = A + B*V + C*V^2`` measured by
+coast-down tests and published by the US EPA (:func:`coastdown_force_n`).
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+LBF_TO_N = 4.4482216152605
+"""One pound-force in newtons (exact by definition of the lbf)."""
+MPH_TO_MPS = 0.44704
+"""One mile per hour in m/s (exact)."""
+
+
+@njit(cache=True)
+def grade_angle_rad(grade_pct: float) -> float:
+    """Road inclination angle alpha from a grade in percent (rise/run*100)."""
+    return math.atan(grade_pct / 100.0)
+
+
+@njit(cache=True)
+def grade_resistance_n(mass_kg: float, gravity_mps2: float, angle_rad: float) -> float:
+    """Gradient resistance, eq 23: ``R_theta = M*g*sin(alpha)``.
+
+    Parameters
+    ----------
+    mass_kg : float
+        Vehicle mass M [kg].
+    gravity_mps2 : float
+        g [m/s^2].
+    angle_rad : float
+        Road inclination alpha [rad], positive uphill.
+
+    Returns
+    -------
+    float
+        R_theta [N], negative downhill.
+    """
+    return mass_kg * gravity_mps2 * math.sin(angle_rad)
+
+
+@njit(cache=True)
+def rolling_resistance_coefficient(speed_mps: float, base_coefficient: float,
+                                   speed_scale_mps: float) -> float:
+    """Speed-dependent rolling resistance coefficient, eq 28: ``C_RR = 0.01*(1 + V/100)``.
+
+    Written as ``C_RR = c0*(1 + V/V_s)``; the paper has ``c0 = 0.01`` and
+    ``V_s = 100`` with V the vehicle speed in m/s (its stated unit for V).
+    ``V_s = inf`` gives a constant coefficient.
+
+    Parameters
+    ----------
+    speed_mps : float
+        Vehicle speed V [m/s].
+    base_coefficient : float
+        c0 [-].
+    speed_scale_mps : float
+        V_s [m/s].
+
+    Returns
+    -------
+    float
+        C_RR [-].
+    """
+    return base_coefficient * (1.0 + abs(speed_mps) / speed_scale_mps)
+
+
+@njit(cache=True)
+def rolling_resistance_n(rolling_coefficient: float, mass_kg: float, gravity_mps2: float,
+                         angle_rad: float) -> float:
+    """Rolling resistance, eq 24: ``R_R = C_RR*M*g*cos(alpha)``."""
+    return rolling_coefficient * mass_kg * gravity_mps2 * math.cos(angle_rad)
+
+
+@njit(cache=True)
+def aerodynamic_drag_n(air_density_kgpm3: float, frontal_area_m2: float,
+                       drag_coefficient: float, speed_mps: float, wind_speed_mps: float) -> float:
+    """Aerodynamic drag, eq 25: ``R_A = 1/2*rho*A_F*C_d*(V - V_wind)^2``.
+
+    ``V_wind`` is positive for a tailwind. The sign follows the relative air
+    speed, so a tailwind faster than the car pushes it forward.
+
+    Parameters
+    ----------
+    air_density_kgpm3 : float
+        rho [kg/m^3].
+    frontal_area_m2 : float
+        A_F [m^2].
+    drag_coefficient : float
+        C_d [-].
+    speed_mps : float
+        Vehicle speed V [m/s].
+    wind_speed_mps : float
+        V_wind [m/s], positive = tailwind.
+
+    Returns
+    -------
+    float
+        R_A [N].
+    """
+    rel = speed_mps - wind_speed_mps
+    return 0.5 * air_density_kgpm3 * frontal_area_m2 * drag_coefficient * rel * abs(rel)
+
+
+@njit(cache=True)
+def inertia_resistance_n(rotating_inertia_factor: float, mass_kg: float,
+                         accel_mps2: float) -> float:
+    """Inertia resistance, eq 26: ``R_I = delta*M*a`` (translation plus rotating parts)."""
+    return rotating_inertia_factor * mass_kg * accel_mps2
+
+
+@njit(cache=True)
+def transmission_resistance_n(rolling_n: float, aero_n: float, grade_n: float, inertia_n: float,
+                              gear_efficiency: float) -> float:
+    """Transmission resistance, eq 27: ``R_T = (R_R + R_A + R_theta + R_I)*(1 - eta_G)/eta_G``.
+
+    The gearbox loss expressed as a force at the wheels (traction direction).
+    """
+    return (rolling_n + aero_n + grade_n + inertia_n) * (1.0 - gear_efficiency) / gear_efficiency
+
+
+@njit(cache=True)
+def wheel_power_w(grade_n: float, rolling_n: float, aero_n: float, inertia_n: float,
+                  transmission_n: float, speed_mps: float) -> float:
+    """Power to overcome the opposing forces, eq 22: ``(R_theta+R_R+R_A+R_I+R_T)*V``."""
+    return (grade_n + rolling_n + aero_n + inertia_n + transmission_n) * speed_mps
+
+
+@njit(cache=True)
+def coastdown_force_n(speed_mps: float, a_n: float, b_n_per_mps: float,
+                      c_n_per_mps2: float) -> float:
+    """Coast-down road load ``F = A + B*V + C*V^2`` (SAE J2263 / US EPA form).
+
+    Parameters
+    ----------
+    speed_mps : float
+        Vehicle speed V [m/s] (magnitude used; the force opposes motion).
+    a_n, b_n_per_mps, c_n_per_mps2 : float
+        Coefficients in SI units [N], [N/(m/s)], [N/(m/s)^2]; see
+        :func:`coastdown_si_from_lbf`.
+
+    Returns
+    -------
+    float
+        The road-load force [N].
+    """
+    v = abs(speed_mps)
+    return a_n + b_n_per_mps * v + c_n_per_mps2 * v * v
+
+
+def coastdown_si_from_lbf(a_lbf: float, b_lbf_per_mph: float,
+                          c_lbf_per_mph2: float) -> tuple[float, float, float]:
+    """Convert EPA coast-down coefficients (lbf, lbf/mph, lbf/mph^2) to SI.
+
+    Returns
+    -------
+    tuple of float
+        ``(A [N], B [N/(m/s)], C [N/(m/s)^2])``.
+    """
+    return (a_lbf * LBF_TO_N,
+            b_lbf_per_mph * LBF_TO_N / MPH_TO_MPS,
+            c_lbf_per_mph2 * LBF_TO_N / MPH_TO_MPS**2)

@@ -1,0 +1,84 @@
+"""Lookup tables as flat arrays, and the one interpolation routine the kernel uses.
+
+Every map of the model (torque envelope, efficiency maps, cell parameters vs SoC)
+is a grid of breakpoints plus values. Interpolation is linear (bilinear in 2-D)
+and **clamped**: outside the grid the value at the nearest edge is returned,
+never extrapolated. Grids must be strictly increasing.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def find_interval(grid: np.ndarray, x: float) -> tuple[int, float]:
+    """Index ``i`` and weight ``w`` so that ``x ~ (1-w)*grid[i] + w*grid[i+1]``.
+
+    ``x`` is clamped to ``[grid[0], grid[-1]]``; ``w`` is in [0, 1].
+    Binary search, O(log n).
+    """
+    n = grid.shape[0]
+    if x <= grid[0]:
+        return 0, 0.0
+    if x >= grid[n - 1]:
+        return n - 2, 1.0
+    lo = 0
+    hi = n - 1
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if grid[mid] <= x:
+            lo = mid
+        else:
+            hi = mid
+    return lo, (x - grid[lo]) / (grid[lo + 1] - grid[lo])
+
+
+@njit(cache=True)
+def interp1(grid: np.ndarray, values: np.ndarray, x: float) -> float:
+    """Clamped linear interpolation of ``values`` (1-D) on ``grid`` at ``x``."""
+    i, w = find_interval(grid, x)
+    return values[i] * (1.0 - w) + values[i + 1] * w
+
+
+@njit(cache=True)
+def interp1_col(grid: np.ndarray, table: np.ndarray, i: int, w: float, col: int) -> float:
+    """Column ``col`` of a 2-D ``table`` (rows on ``grid``) at a known interval ``(i, w)``.
+
+    Lets several quantities that share one breakpoint grid (the cell's OCV, R0,
+    R1 and C1 vs SoC) be read with one search.
+    """
+    return table[i, col] * (1.0 - w) + table[i + 1, col] * w
+
+
+@njit(cache=True)
+def interp2(x_grid: np.ndarray, y_grid: np.ndarray, values: np.ndarray, x: float,
+            y: float) -> float:
+    """Clamped bilinear interpolation of ``values[ix, iy]`` at ``(x, y)``."""
+    i, wx = find_interval(x_grid, x)
+    j, wy = find_interval(y_grid, y)
+    v00 = values[i, j]
+    v10 = values[i + 1, j]
+    v01 = values[i, j + 1]
+    v11 = values[i + 1, j + 1]
+    return (v00 * (1.0 - wx) * (1.0 - wy) + v10 * wx * (1.0 - wy)
+            + v01 * (1.0 - wx) * wy + v11 * wx * wy)
+
+
+def check_grid(grid: np.ndarray, *, source: str, field: str) -> np.ndarray:
+    """Validate a breakpoint grid: finite, at least 2 points, strictly increasing."""
+    from .errors import EvsimInputError
+
+    g = np.asarray(grid, dtype=np.float64)
+    if g.ndim != 1 or g.size < 2:
+        raise EvsimInputError("a grid needs at least 2 breakpoints", source=source, field=field)
+    if not np.all(np.isfinite(g)):
+        raise EvsimInputError("grid has a non-finite breakpoint", source=source, field=field,
+                              value=g[~np.isfinite(g)][0].item())
+    d = np.diff(g)
+    if np.any(d <= 0):
+        k = int(np.argmax(d <= 0))
+        raise EvsimInputError("grid must be strictly increasing", source=source, field=field,
+                              value=g[k + 1].item())
+    return g

@@ -1,0 +1,470 @@
+"""Vehicle parameter sets: schema, loading, validation, overrides, compilation.
+
+A vehicle is a YAML file (see ``data/vehicles/``). It is validated into typed
+:class:`Vehicle` objects with physical bounds on every value, and compiled by
+:meth:`Vehicle.compile` into the flat arrays that the simulation kernel reads.
+Component tables (efficiency maps, cell parameters) are CSV files named in the
+vehicle file, relative to it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+import numpy as np
+import pandas as pd
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, model_validator
+
+from .errors import EvsimInputError
+from .tables import check_grid
+
+Fraction = Annotated[float, Field(gt=0.0, le=1.0)]
+Positive = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
+NonNegative = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
+
+
+class _Section(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class Body(_Section):
+    """Vehicle body (paper Table 1)."""
+
+    mass_kg: Annotated[float, Field(gt=0.0, le=50_000.0)]
+    test_mass_kg: dict[str, Annotated[float, Field(gt=0.0, le=50_000.0)]] = {}
+    drag_coefficient: Annotated[float, Field(gt=0.0, le=2.0)]
+    frontal_area_m2: Annotated[float, Field(gt=0.0, le=20.0)]
+    rotating_inertia_factor: Annotated[float, Field(ge=1.0, le=2.0)]
+    wheel_radius_m: Annotated[float, Field(gt=0.05, le=2.0)]
+    adhesion_coefficient: Annotated[float, Field(gt=0.0, le=1.5)] = 0.8
+
+
+class Coastdown(_Section):
+    """Coast-down road load ``F = A + B*v + C*v^2`` in US EPA units."""
+
+    a_lbf: NonNegative
+    b_lbf_per_mph: Annotated[float, Field(ge=-5.0, le=10.0)]
+    c_lbf_per_mph2: NonNegative
+
+
+class RoadLoad(_Section):
+    """Road-load model: the paper's (eq 24, 25, 28) or coast-down coefficients."""
+
+    model: Literal["paper", "coastdown"] = "paper"
+    rolling_base_coefficient: Annotated[float, Field(ge=0.0, le=0.1)] = 0.01
+    rolling_speed_scale_mps: Annotated[float, Field(gt=0.0)] = 100.0
+    coastdown: Coastdown | None = None
+
+    @model_validator(mode="after")
+    def _coastdown_given(self) -> RoadLoad:
+        if self.model == "coastdown" and self.coastdown is None:
+            raise ValueError("road_load.model is 'coastdown' but road_load.coastdown is missing")
+        return self
+
+
+class Environment(_Section):
+    """Ambient conditions."""
+
+    air_density_kgpm3: Annotated[float, Field(gt=0.3, le=2.0)] = 1.2
+    gravity_mps2: Annotated[float, Field(gt=9.7, lt=9.9)] = 9.81
+    wind_speed_mps: Annotated[float, Field(ge=-60.0, le=60.0)] = 0.0
+
+
+class Transmission(_Section):
+    """Single-speed transmission (eq 19-21)."""
+
+    gear_ratio: Annotated[float, Field(gt=0.0, le=50.0)]
+    efficiency: Fraction
+
+
+class Motor(_Section):
+    """Electric machine and inverter (eq 11, Figure 2)."""
+
+    max_torque_nm: Positive
+    max_power_w: Positive
+    max_speed_rpm: Positive
+    efficiency_map: str
+    inverter_efficiency_map: str
+
+
+class Regen(_Section):
+    """Regenerative braking limits (section 2.2.2, Figure 6)."""
+
+    max_power_at_wheels_w: NonNegative
+    speed_off_kmh: NonNegative = 10.0
+    speed_full_kmh: NonNegative = 20.0
+    max_deceleration_g: Annotated[float, Field(gt=0.0, le=2.0)] = 0.7
+    max_soc: Annotated[float, Field(ge=0.0, le=1.0)] = 0.95
+
+    @model_validator(mode="after")
+    def _speeds_ordered(self) -> Regen:
+        if self.speed_full_kmh <= self.speed_off_kmh:
+            raise ValueError("regen.speed_full_kmh must exceed regen.speed_off_kmh")
+        return self
+
+
+class Driver(_Section):
+    """PI driver gains (eq 6)."""
+
+    p_gain: NonNegative = 60.0
+    i_gain: NonNegative = 2.0
+
+
+class Battery(_Section):
+    """Thevenin battery pack (eq 13-18)."""
+
+    cells_series: Annotated[int, Field(ge=1, le=10_000)]
+    cells_parallel: Annotated[int, Field(ge=1, le=10_000)]
+    cell_capacity_ah: Positive
+    cell_table: str
+    cell_voltage_min_v: Positive
+    cell_voltage_max_v: Positive
+    coulombic_efficiency: Fraction = 0.95
+    soc_start: Annotated[float, Field(ge=0.0, le=1.0)] = 0.9
+    soc_min: Annotated[float, Field(ge=0.0, lt=1.0)] = 0.0
+
+    @model_validator(mode="after")
+    def _window(self) -> Battery:
+        if self.cell_voltage_max_v <= self.cell_voltage_min_v:
+            raise ValueError("battery.cell_voltage_max_v must exceed battery.cell_voltage_min_v")
+        return self
+
+
+class Auxiliaries(_Section):
+    """Auxiliary devices (eq 12, Table 3) and the device sets of the test procedures."""
+
+    dcdc_efficiency: Fraction = 0.9
+    lv_battery_efficiency: Fraction = 0.8
+    devices_w: dict[str, NonNegative] = {}
+    case2: dict[str, list[str]] = {}
+
+    @model_validator(mode="after")
+    def _known_devices(self) -> Auxiliaries:
+        for test, names in self.case2.items():
+            for name in names:
+                if name not in self.devices_w:
+                    raise ValueError(f"auxiliaries.case2.{test} names unknown device '{name}'")
+        return self
+
+
+class Vehicle(_Section):
+    """A complete, validated vehicle parameter set."""
+
+    name: str
+    description: str = ""
+    body: Body
+    road_load: RoadLoad = RoadLoad()
+    environment: Environment = Environment()
+    transmission: Transmission
+    motor: Motor
+    regen: Regen
+    driver: Driver = Driver()
+    battery: Battery
+    auxiliaries: Auxiliaries = Auxiliaries()
+    sources: dict[str, str] = {}
+
+    _base_dir: Path = PrivateAttr(default=Path("."))
+    _origin: str = PrivateAttr(default="")
+
+    @property
+    def origin(self) -> str:
+        """The file or preset name this vehicle was loaded from."""
+        return self._origin
+
+    def resolve(self, relpath: str) -> Path:
+        """Resolve a component path given in the vehicle file, relative to that file."""
+        p = Path(relpath)
+        return p if p.is_absolute() else (self._base_dir / p).resolve()
+
+    def aux_devices_power_w(self, names: list[str]) -> float:
+        """Sum of the Table 3 powers of the named devices, P_Ac of eq 12 [W]."""
+        total = 0.0
+        for n in names:
+            if n not in self.auxiliaries.devices_w:
+                known = ", ".join(sorted(self.auxiliaries.devices_w))
+                raise EvsimInputError(f"unknown auxiliary device (known: {known})",
+                                      source=self._origin, field="aux", value=n)
+            total += self.auxiliaries.devices_w[n]
+        return total
+
+    def case2_devices(self, cycle_name: str) -> list[str]:
+        """The auxiliary devices the paper's case 2 switches on for a test (section 3.1)."""
+        sets = self.auxiliaries.case2
+        key = cycle_name if cycle_name in sets else "default"
+        if key not in sets:
+            raise EvsimInputError("no case2 device set for this cycle and no 'default' set",
+                                  source=self._origin, field="auxiliaries.case2",
+                                  value=cycle_name)
+        return list(sets[key])
+
+    def with_overrides(self, overrides: dict[str, Any]) -> Vehicle:
+        """A copy with dotted-path parameters replaced, validated again.
+
+        Parameters
+        ----------
+        overrides : dict
+            ``{"body.mass_kg": 1500, "road_load.model": "coastdown", ...}``.
+            Paths must exist, except new keys under mapping sections
+            (``body.test_mass_kg``, ``auxiliaries.devices_w``, ...).
+        """
+        data = self.model_dump()
+        for path, value in overrides.items():
+            _set_dotted(data, path, value, source=self._origin)
+        return _validate(data, source=self._origin, base_dir=self._base_dir)
+
+    def compile(self) -> CompiledVehicle:
+        """Flat arrays for the kernel (lookup tables loaded and checked)."""
+        return _compile(self)
+
+
+def _set_dotted(data: dict, path: str, value: Any, *, source: str) -> None:
+    keys = path.split(".")
+    node: Any = data
+    for i, k in enumerate(keys[:-1]):
+        if not isinstance(node, dict) or k not in node:
+            raise EvsimInputError("no such vehicle parameter", source=source, field=path,
+                                  value=".".join(keys[: i + 1]))
+        if node[k] is None:
+            node[k] = {}
+        node = node[k]
+    last = keys[-1]
+    if not isinstance(node, dict):
+        raise EvsimInputError("no such vehicle parameter", source=source, field=path)
+    mapping_sections = {"test_mass_kg", "devices_w", "case2", "sources", "coastdown"}
+    if last not in node and (len(keys) < 2 or keys[-2] not in mapping_sections):
+        raise EvsimInputError("no such vehicle parameter", source=source, field=path,
+                              value=value)
+    node[last] = value
+
+
+def _validate(data: Any, *, source: str, base_dir: Path) -> Vehicle:
+    if not isinstance(data, dict):
+        raise EvsimInputError("a vehicle file must hold a mapping of sections", source=source)
+    try:
+        v = Vehicle.model_validate(data)
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        field = ".".join(str(x) for x in err["loc"]) or "(top level)"
+        msg = err["msg"]
+        if err["type"] == "extra_forbidden":
+            msg = "unknown parameter"
+        value = err.get("input") if err["type"] != "missing" else None
+        if isinstance(value, dict):
+            value = None
+        raise EvsimInputError(msg, source=source, field=field, value=value) from None
+    v._base_dir = base_dir
+    v._origin = source
+    return v
+
+
+def _vehicles_dir() -> Path:
+    return Path(str(resources.files("evsim") / "data" / "vehicles"))
+
+
+def list_presets() -> list[str]:
+    """Names of the vehicle presets that ship with evsim."""
+    return sorted(p.stem for p in _vehicles_dir().glob("*.yaml"))
+
+
+def load_vehicle(name_or_path: str | Path, overrides: dict[str, Any] | None = None) -> Vehicle:
+    """Load a vehicle preset by name, or a vehicle YAML file by path.
+
+    Parameters
+    ----------
+    name_or_path : str or path
+        A preset name (``bmw-i3-2014-rex``, ``bmw-i3-2014-bev``; see
+        :func:`list_presets`) or the path of a vehicle file.
+    overrides : dict, optional
+        Dotted-path overrides, as ``evsim run --set``.
+
+    Returns
+    -------
+    Vehicle
+        The validated parameter set.
+
+    Raises
+    ------
+    EvsimInputError
+        Unknown name, unreadable file, or a missing or out-of-range parameter.
+    """
+    if isinstance(name_or_path, Vehicle):
+        v = name_or_path
+        return v.with_overrides(overrides) if overrides else v
+    s = str(name_or_path)
+    preset = _vehicles_dir() / f"{s}.yaml"
+    path = Path(s)
+    if preset.is_file():
+        path, source = preset, s
+    elif path.is_file():
+        source = str(path)
+    else:
+        raise EvsimInputError(
+            f"unknown vehicle: not a preset ({', '.join(list_presets())}) nor a file",
+            source=s, field="vehicle")
+    try:
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
+        reason = str(exc).splitlines()[0]
+        raise EvsimInputError(f"cannot read vehicle file: {reason}", source=source) from None
+    v = _validate(data, source=source, base_dir=path.resolve().parent)
+    return v.with_overrides(overrides) if overrides else v
+
+
+# --------------------------------------------------------------------------- compilation
+
+
+@dataclass(frozen=True)
+class EfficiencyMap:
+    """A 2-D efficiency map: rows on torque [N m], columns on speed [rad/s]."""
+
+    torque_nm: np.ndarray
+    speed_radps: np.ndarray
+    efficiency: np.ndarray
+
+
+@dataclass(frozen=True)
+class CompiledVehicle:
+    """Everything the kernel reads, as float64 arrays (see :mod:`evsim.simulate`)."""
+
+    params: np.ndarray
+    motor_map: EfficiencyMap
+    inverter_map: EfficiencyMap
+    cell_soc: np.ndarray
+    cell_table: np.ndarray  # columns: ocv_v, r0_ohm, r1_ohm, c1_f
+
+
+def read_efficiency_map(path: Path) -> EfficiencyMap:
+    """Read a 2-D efficiency map CSV (``torque_nm\\speed_rpm`` header, efficiencies in (0, 1])."""
+    src = str(path)
+    try:
+        df = pd.read_csv(path, index_col=0)
+    except (OSError, ValueError, pd.errors.ParserError) as exc:
+        raise EvsimInputError(f"cannot read efficiency map: {exc}", source=src) from None
+    try:
+        speeds = np.array([float(c) for c in df.columns])
+        torques = df.index.to_numpy(dtype=np.float64)
+        eff = df.to_numpy(dtype=np.float64)
+    except ValueError as exc:
+        raise EvsimInputError(f"non-numeric entry: {exc}", source=src) from None
+    check_grid(torques, source=src, field="torque_nm")
+    check_grid(speeds, source=src, field="speed_rpm")
+    bad = ~np.isfinite(eff) | (eff <= 0.0) | (eff > 1.0)
+    if bad.any():
+        i, j = np.argwhere(bad)[0]
+        raise EvsimInputError("efficiency must be in (0, 1]", source=src,
+                              field=f"torque {torques[i]:g} Nm, speed {speeds[j]:g} rpm",
+                              value=float(eff[i, j]))
+    return EfficiencyMap(torques, speeds * math.pi / 30.0, np.ascontiguousarray(eff))
+
+
+def read_cell_table(path: Path) -> tuple[np.ndarray, np.ndarray]:
+    """Read a cell table CSV with columns ``soc, ocv_v, r0_ohm, r1_ohm, c1_f``."""
+    src = str(path)
+    cols = ["ocv_v", "r0_ohm", "r1_ohm", "c1_f"]
+    try:
+        df = pd.read_csv(path)
+    except (OSError, ValueError, pd.errors.ParserError) as exc:
+        raise EvsimInputError(f"cannot read cell table: {exc}", source=src) from None
+    for c in ["soc", *cols]:
+        if c not in df.columns:
+            raise EvsimInputError("missing column", source=src, field=c)
+        vals = pd.to_numeric(df[c], errors="coerce").to_numpy(dtype=np.float64)
+        bad = ~np.isfinite(vals) | ((vals <= 0.0) if c != "soc" else (vals < 0.0))
+        if bad.any():
+            raise EvsimInputError("must be a finite positive number", source=src, field=c,
+                                  value=df[c].iloc[int(np.argmax(bad))])
+    soc = check_grid(df["soc"].to_numpy(dtype=np.float64), source=src, field="soc")
+    return soc, np.ascontiguousarray(df[cols].to_numpy(dtype=np.float64))
+
+
+# Indices into CompiledVehicle.params (module-level ints: numba folds them as constants).
+P_MASS = 0
+P_DELTA = 1
+P_CD = 2
+P_AREA = 3
+P_RHO = 4
+P_G = 5
+P_WIND = 6
+P_CRR0 = 7
+P_CRR_VS = 8
+P_COAST = 9  # 1.0 = coast-down road load, 0.0 = the paper's
+P_CD_A = 10
+P_CD_B = 11
+P_CD_C = 12
+P_RWHEEL = 13
+P_PHI = 14
+P_GEAR = 15
+P_ETA_G = 16
+P_TMAX = 17
+P_PMAX = 18
+P_WMAX = 19
+P_REGEN_PMAX_MOTOR = 20
+P_REGEN_U1 = 21
+P_REGEN_U2 = 22
+P_REGEN_DECEL = 23
+P_REGEN_SOC = 24
+P_KP = 25
+P_KI = 26
+P_NS = 27
+P_NP = 28
+P_CAP = 29
+P_VMIN = 30
+P_VMAX = 31
+P_ETA_COUL = 32
+P_ETA_DCDC = 33
+P_ETA_12V = 34
+N_PARAMS = 35
+
+
+def _compile(v: Vehicle) -> CompiledVehicle:
+    from .physics.dynamics import coastdown_si_from_lbf
+
+    p = np.zeros(N_PARAMS)
+    b, rl, env = v.body, v.road_load, v.environment
+    p[P_MASS] = b.mass_kg
+    p[P_DELTA] = b.rotating_inertia_factor
+    p[P_CD] = b.drag_coefficient
+    p[P_AREA] = b.frontal_area_m2
+    p[P_RHO] = env.air_density_kgpm3
+    p[P_G] = env.gravity_mps2
+    p[P_WIND] = env.wind_speed_mps
+    p[P_CRR0] = rl.rolling_base_coefficient
+    p[P_CRR_VS] = rl.rolling_speed_scale_mps
+    if rl.model == "coastdown":
+        assert rl.coastdown is not None
+        p[P_COAST] = 1.0
+        a, bb, c = coastdown_si_from_lbf(rl.coastdown.a_lbf, rl.coastdown.b_lbf_per_mph,
+                                         rl.coastdown.c_lbf_per_mph2)
+        p[P_CD_A], p[P_CD_B], p[P_CD_C] = a, bb, c
+    p[P_RWHEEL] = b.wheel_radius_m
+    p[P_PHI] = b.adhesion_coefficient
+    p[P_GEAR] = v.transmission.gear_ratio
+    p[P_ETA_G] = v.transmission.efficiency
+    p[P_TMAX] = v.motor.max_torque_nm
+    p[P_PMAX] = v.motor.max_power_w
+    p[P_WMAX] = v.motor.max_speed_rpm * math.pi / 30.0
+    # 55 kW at the wheels is about 53 kW at the motor (section 2.2.2).
+    p[P_REGEN_PMAX_MOTOR] = v.regen.max_power_at_wheels_w * v.transmission.efficiency
+    p[P_REGEN_U1] = v.regen.speed_off_kmh
+    p[P_REGEN_U2] = v.regen.speed_full_kmh
+    p[P_REGEN_DECEL] = v.regen.max_deceleration_g * env.gravity_mps2
+    p[P_REGEN_SOC] = v.regen.max_soc
+    p[P_KP] = v.driver.p_gain
+    p[P_KI] = v.driver.i_gain
+    p[P_NS] = v.battery.cells_series
+    p[P_NP] = v.battery.cells_parallel
+    p[P_CAP] = v.battery.cell_capacity_ah
+    p[P_VMIN] = v.battery.cell_voltage_min_v
+    p[P_VMAX] = v.battery.cell_voltage_max_v
+    p[P_ETA_COUL] = v.battery.coulombic_efficiency
+    p[P_ETA_DCDC] = v.auxiliaries.dcdc_efficiency
+    p[P_ETA_12V] = v.auxiliaries.lv_battery_efficiency
+    mm = read_efficiency_map(v.resolve(v.motor.efficiency_map))
+    im = read_efficiency_map(v.resolve(v.motor.inverter_efficiency_map))
+    soc, table = read_cell_table(v.resolve(v.battery.cell_table))
+    return CompiledVehicle(p, mm, im, soc, table)

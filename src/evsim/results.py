@@ -96,6 +96,24 @@ class Result:
         """Actual minus reference speed at each step [km/h]."""
         return (self.channel("speed_mps") - self.channel("speed_ref_mps")) * 3.6
 
+    def speed_tolerance_violation_s(self, speed_tol_kmh: float = 2.0,
+                                    time_tol_s: float = 1.0) -> float:
+        """Time spent outside the drive-trace tolerance band [s].
+
+        The band of the test regulations (UNECE R83/R101, 40 CFR 86.115): at each
+        moment the speed must be within ``speed_tol_kmh`` of some point of the
+        schedule no more than ``time_tol_s`` away.
+        """
+        from numpy.lib.stride_tricks import sliding_window_view
+
+        ref = self.channel("speed_ref_mps") * 3.6
+        v = self.channel("speed_mps") * 3.6
+        half = int(round(time_tol_s / self.dt_s))
+        padded = np.pad(ref, half, mode="edge")
+        win = sliding_window_view(padded, 2 * half + 1)
+        outside = (v > win.max(axis=1) + speed_tol_kmh) | (v < win.min(axis=1) - speed_tol_kmh)
+        return float(np.count_nonzero(outside) * self.dt_s)
+
     @property
     def summary(self) -> dict[str, Any]:
         err = self.speed_error_kmh
@@ -122,6 +140,7 @@ class Result:
             "max_speed_error_kmh": float(np.max(np.abs(err))),
             "max_speed_error_pos_kmh": float(np.max(err)),
             "max_speed_error_neg_kmh": float(np.min(err)),
+            "speed_tolerance_violation_s": self.speed_tolerance_violation_s(),
             "energy_balance_residual_pct": self.audit["residual_pct"],
             "breakdown_wh": self.breakdown_wh,
         }

@@ -15,6 +15,12 @@ from .vehicle import Vehicle, load_vehicle
 
 AuxSpec = None | str | Sequence[str]
 
+DT_MIN_S = 0.001
+"""Shortest time step accepted [s]."""
+DT_MAX_S = 0.5
+"""Longest time step accepted [s]: the explicit loop of the PI driver (P = 60 %/(m/s))
+and the vehicle's braking authority (0.8 g) stays stable up to about 0.6 s."""
+
 
 def resolve_aux(vehicle: Vehicle, cycle: Cycle, aux: AuxSpec) -> list[str]:
     """The auxiliary devices an ``aux`` argument switches on.
@@ -72,9 +78,11 @@ def simulate(
     """
     v = load_vehicle(vehicle) if not isinstance(vehicle, Vehicle) else vehicle
     c = load_cycle(cycle)
-    if not (isinstance(dt_s, (int, float)) and math.isfinite(dt_s) and 1e-4 <= dt_s <= 10.0):
-        raise EvsimInputError("time step must be between 0.0001 and 10 s", field="dt",
-                              value=dt_s)
+    if not (isinstance(dt_s, (int, float)) and math.isfinite(dt_s)
+            and DT_MIN_S <= dt_s <= DT_MAX_S):
+        raise EvsimInputError(f"time step must be between {DT_MIN_S} and {DT_MAX_S} s (the PI "
+                              "driver at the paper's gains is unstable with longer steps)",
+                              field="dt", value=dt_s)
     if dt_s > c.duration_s:
         raise EvsimInputError("time step longer than the cycle", field="dt", value=dt_s)
     soc0 = v.battery.soc_start if soc_start is None else soc_start

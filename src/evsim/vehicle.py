@@ -306,13 +306,42 @@ def load_vehicle(name_or_path: str | Path, overrides: dict[str, Any] | None = No
         raise EvsimInputError(
             f"unknown vehicle: not a preset ({', '.join(list_presets())}) nor a file",
             source=s, field="vehicle")
+    data = _read_vehicle_file(path, source)
+    if isinstance(data, dict) and "extends" in data:
+        base_ref = str(data.pop("extends"))
+        sibling = path.parent / base_ref
+        base = load_vehicle(sibling if sibling.is_file() else base_ref)
+        data = _deep_merge(_relative_dump(base), data)
+    v = _validate(data, source=source, base_dir=path.resolve().parent)
+    return v.with_overrides(overrides) if overrides else v
+
+
+def _read_vehicle_file(path: Path, source: str) -> Any:
     try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+        return yaml.safe_load(path.read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
         reason = str(exc).splitlines()[0]
         raise EvsimInputError(f"cannot read vehicle file: {reason}", source=source) from None
-    v = _validate(data, source=source, base_dir=path.resolve().parent)
-    return v.with_overrides(overrides) if overrides else v
+
+
+def _relative_dump(base: Vehicle) -> dict:
+    """A vehicle as a dict, its component paths made absolute (valid from any file)."""
+    d = base.model_dump()
+    d["motor"]["efficiency_map"] = str(base.resolve(base.motor.efficiency_map))
+    d["motor"]["inverter_efficiency_map"] = str(base.resolve(base.motor.inverter_efficiency_map))
+    d["battery"]["cell_table"] = str(base.resolve(base.battery.cell_table))
+    return d
+
+
+def _deep_merge(base: dict, top: dict) -> dict:
+    """``top`` laid over ``base``; nested mappings merge, other values replace."""
+    out = dict(base)
+    for k, v in top.items():
+        if isinstance(v, dict) and isinstance(out.get(k), dict) and k not in ("case2",):
+            out[k] = _deep_merge(out[k], v)
+        else:
+            out[k] = v
+    return out
 
 
 # --------------------------------------------------------------------------- compilation

@@ -1,0 +1,230 @@
+"""The ``evsim`` command line: a thin layer over the Python API.
+
+Every user error (bad file, unknown name, out-of-range value) ends with a
+one-line message on stderr and exit code 1; output files are written whole or
+not at all.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from .errors import EvsimInputError
+
+
+def _float_arg(text: str, what: str) -> float:
+    try:
+        x = float(text)
+    except ValueError:
+        raise EvsimInputError("not a number", field=what, value=text) from None
+    if not math.isfinite(x):
+        raise EvsimInputError("must be a finite number", field=what, value=text)
+    return x
+
+
+def _parse_set(items: list[str]) -> dict[str, Any]:
+    import yaml
+
+    out: dict[str, Any] = {}
+    for item in items:
+        if "=" not in item:
+            raise EvsimInputError("expected dotted.param=value", field="--set", value=item)
+        key, raw = item.split("=", 1)
+        try:
+            out[key.strip()] = yaml.safe_load(raw)
+        except yaml.YAMLError:
+            raise EvsimInputError("value is not readable", field=key, value=raw) from None
+    return out
+
+
+def _parse_coastdown(text: str) -> dict[str, Any]:
+    parts = text.split(",")
+    if len(parts) != 3:
+        raise EvsimInputError("expected A,B,C (lbf, lbf/mph, lbf/mph^2)", field="--coastdown-lbf",
+                              value=text)
+    a, b, c = (_float_arg(p, "--coastdown-lbf") for p in parts)
+    return {"road_load.model": "coastdown",
+            "road_load.coastdown": {"a_lbf": a, "b_lbf_per_mph": b, "c_lbf_per_mph2": c}}
+
+
+def _write_atomic(path: str, writer: Callable[[str], None]) -> None:
+    """Write via a temporary file beside ``path``, renamed into place when complete."""
+    target = Path(path)
+    parent = target.parent if str(target.parent) else Path(".")
+    if not parent.is_dir():
+        raise EvsimInputError("output folder does not exist", source=str(path))
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=target.suffix, dir=parent)
+    os.close(fd)
+    try:
+        writer(tmp)
+        os.replace(tmp, target)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def _jsonable(x: Any) -> Any:
+    if isinstance(x, float):
+        return x if math.isfinite(x) else None
+    if isinstance(x, dict):
+        return {k: _jsonable(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_jsonable(v) for v in x]
+    return x
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from .simulate import simulate
+    from .vehicle import load_vehicle
+
+    overrides = _parse_set(args.set or [])
+    if args.coastdown_lbf:
+        overrides.update(_parse_coastdown(args.coastdown_lbf))
+    if args.test_mass_kg is not None:
+        overrides["body.mass_kg"] = _float_arg(args.test_mass_kg, "--test-mass-kg")
+    vehicle = load_vehicle(args.vehicle, overrides or None)
+    dt = _float_arg(args.dt, "--dt")
+    soc = _float_arg(args.soc_start, "--soc-start") if args.soc_start is not None else None
+    aux_w = _float_arg(args.aux_power_w, "--aux-power-w")
+    for out in (args.trace, args.plot):
+        if out and not (Path(out).parent if str(Path(out).parent) else Path(".")).is_dir():
+            raise EvsimInputError("output folder does not exist", source=out)
+    res = simulate(vehicle, args.cycle, dt_s=dt, aux=args.aux, soc_start=soc, aux_power_w=aux_w)
+    if args.trace:
+        _write_atomic(args.trace, lambda p: res.to_pandas().to_csv(p, float_format="%.6g"))
+    if args.plot:
+        _write_atomic(args.plot, lambda p: res.plot(p))
+    s = res.summary
+    if args.json:
+        print(json.dumps(_jsonable(s), indent=2))
+    else:
+        b = s["breakdown_wh"]
+        print(f"{s['vehicle']} on {s['cycle']}: {s['distance_km']:.3f} km in {s['duration_s']:.0f} s")
+        print(f"  battery energy      {s['battery_energy_wh']:10.1f} Wh  "
+              f"({s['consumption_wh_per_km']:.1f} Wh/km)")
+        print(f"  traction / regen    {s['traction_energy_wh']:10.1f} / "
+              f"{s['regen_energy_wh']:.1f} Wh;  auxiliaries {s['aux_energy_wh']:.1f} Wh")
+        print(f"  SoC                 {s['soc_start']:.4f} -> {s['soc_end']:.4f}")
+        print(f"  max speed error     {s['max_speed_error_kmh']:10.2f} km/h")
+        print("  where the energy went [Wh]:")
+        for k, val in b.items():
+            print(f"    {k:<24s}{val:10.1f}")
+        print(f"  energy audit residual {s['energy_balance_residual_pct']:.2e} %")
+    return 0
+
+
+def _cmd_paper(args: argparse.Namespace) -> int:
+    from .procedures.paper import format_report, reproduce
+
+    rep = reproduce(args.vehicle, dt_s=_float_arg(args.dt, "--dt"))
+    if args.json:
+        print(json.dumps(_jsonable(rep), indent=2))
+    else:
+        print(format_report(rep))
+    return 0
+
+
+def _cmd_cycles(args: argparse.Namespace) -> int:
+    from .cycles import STANDARD_CYCLES, load_cycle
+
+    rows = []
+    for name in STANDARD_CYCLES:
+        c = load_cycle(name)
+        rows.append({"name": name, "title": c.title, "duration_s": c.duration_s,
+                     "distance_km": c.distance_km, "max_speed_kmh": c.max_speed_kmh,
+                     "source": c.source})
+    if args.json:
+        print(json.dumps(rows, indent=2))
+        return 0
+    print(f"{'name':<21s}{'duration s':>11s}{'distance km':>13s}{'top km/h':>10s}  source")
+    for r in rows:
+        print(f"{r['name']:<21s}{r['duration_s']:>11.0f}{r['distance_km']:>13.3f}"
+              f"{r['max_speed_kmh']:>10.1f}  {r['source']}")
+    return 0
+
+
+def _cmd_vehicles(args: argparse.Namespace) -> int:
+    from .vehicle import list_presets, load_vehicle
+
+    rows = []
+    for name in list_presets():
+        v = load_vehicle(name)
+        rows.append({"name": name, "mass_kg": v.body.mass_kg, "road_load": v.road_load.model,
+                     "description": " ".join(v.description.split()),
+                     "source": v.sources.get("body.mass_kg", "")})
+    if args.json:
+        print(json.dumps(rows, indent=2))
+        return 0
+    for r in rows:
+        print(f"{r['name']:<18s} {r['mass_kg']:7.1f} kg  road load: {r['road_load']:<9s} "
+              f"{r['description']}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``evsim`` command."""
+    from . import __version__
+
+    p = argparse.ArgumentParser(prog="evsim", description="Forward-looking EV energy "
+                                "simulation (Miri, Fotouhi & Ewin 2021).")
+    p.add_argument("--version", action="version", version=f"evsim {__version__}")
+    sub = p.add_subparsers(dest="command", required=True)
+
+    r = sub.add_parser("run", help="simulate a vehicle on a drive cycle")
+    r.add_argument("--vehicle", default="bmw-i3-2014-rex", help="preset name or vehicle file")
+    r.add_argument("--cycle", required=True, help="shipped cycle name or cycle CSV file")
+    r.add_argument("--dt", default="0.1", help="time step in s (default 0.1)")
+    r.add_argument("--aux", default="none",
+                   help="none | case2 | comma-separated device names of the paper's Table 3")
+    r.add_argument("--aux-power-w", default="0",
+                   help="extra constant load drawn from the HV battery, W")
+    r.add_argument("--soc-start", default=None, help="initial state of charge, 0..1")
+    r.add_argument("--set", action="append", metavar="dotted.param=value",
+                   help="override a vehicle parameter (repeatable)")
+    r.add_argument("--coastdown-lbf", metavar="A,B,C",
+                   help="road load F = A + B v + C v^2 in lbf, lbf/mph, lbf/mph^2")
+    r.add_argument("--test-mass-kg", default=None, help="simulated vehicle mass, kg")
+    r.add_argument("--json", action="store_true", help="print the summary as JSON")
+    r.add_argument("--trace", metavar="OUT.csv", help="write the time series as CSV")
+    r.add_argument("--plot", metavar="OUT.png", help="write a plot of speed, power and SoC")
+    r.set_defaults(func=_cmd_run)
+
+    pp = sub.add_parser("paper", help="reproduce the paper's Tables 2, 4 and 5")
+    pp.add_argument("--vehicle", default="bmw-i3-2014-rex")
+    pp.add_argument("--dt", default="0.1")
+    pp.add_argument("--json", action="store_true")
+    pp.set_defaults(func=_cmd_paper)
+
+    c = sub.add_parser("cycles", help="list the shipped drive cycles")
+    c.add_argument("--json", action="store_true")
+    c.set_defaults(func=_cmd_cycles)
+
+    v = sub.add_parser("vehicles", help="list the shipped vehicle presets")
+    v.add_argument("--json", action="store_true")
+    v.set_defaults(func=_cmd_vehicles)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``evsim`` console script."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args))
+    except EvsimInputError as exc:
+        print(f"evsim: error: {exc}", file=sys.stderr)
+        return 1
+    except BrokenPipeError:
+        return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

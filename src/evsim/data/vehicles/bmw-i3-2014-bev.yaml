@@ -1,0 +1,29 @@
+# 2014 BMW i3 60 Ah without range extender (BEV): the paper's powertrain with the
+# US EPA coast-down road load and test weight. Everything not set here is taken
+# from bmw-i3-2014-rex (and keeps its source there).
+extends: bmw-i3-2014-rex
+name: bmw-i3-2014-bev
+description: >-
+  2014 BMW i3 60 Ah BEV: the paper's powertrain, road load F = A + B v + C v^2
+  from the US EPA test car list (MY2014) at the 3125 lb equivalent test weight.
+
+body:
+  mass_kg: 1417.5
+  test_mass_kg:
+    nedc: 1270.0
+    epa: 1417.5
+  rotating_inertia_factor: 1.067
+
+road_load:
+  model: coastdown
+  coastdown:
+    a_lbf: 22.9
+    b_lbf_per_mph: 0.346
+    c_lbf_per_mph2: 0.01626
+
+sources:
+  body.mass_kg: "US EPA Test Car List MY2014, BMW I3 BEV: equivalent test weight 3125 lb = 1417.5 kg"
+  body.test_mass_kg.epa: "US EPA Test Car List MY2014, BMW I3 BEV: equivalent test weight 3125 lb"
+  body.test_mass_kg.nedc: "BMW i3 (2013) technical data, unladen weight EU 1270 kg (DIN 1195 kg + 75 kg)"
+  body.rotating_inertia_factor: "1 + J/(M r^2) with rotating inertia J = 12.5 kg m2 (SUMO MMPEVEM BMW_i3 model), M = 1417.5 kg, r = 0.3638 m"
+  road_load: "US EPA Test Car List MY2014, BMW I3 BEV target coefficients A = 22.9 lbf, B = 0.346 lbf/mph, C = 0.01626 lbf/mph2"

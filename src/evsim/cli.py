@@ -107,7 +107,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
         print(json.dumps(_jsonable(s), indent=2))
     else:
         b = s["breakdown_wh"]
-        print(f"{s['vehicle']} on {s['cycle']}: {s['distance_km']:.3f} km in {s['duration_s']:.0f} s")
+        print(f"{s['vehicle']} on {s['cycle']}: {s['distance_km']:.3f} km in "
+              f"{s['duration_s']:.0f} s")
         print(f"  battery energy      {s['battery_energy_wh']:10.1f} Wh  "
               f"({s['consumption_wh_per_km']:.1f} Wh/km)")
         print(f"  traction / regen    {s['traction_energy_wh']:10.1f} / "

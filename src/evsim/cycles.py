@@ -10,6 +10,7 @@ loads as a custom cycle; time need not be evenly spaced.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cache
 from importlib import resources
 from pathlib import Path
 
@@ -179,6 +180,15 @@ def read_cycle_csv(path: str | Path, *, name: str | None = None, source_note: st
                  source=source_note or src)
 
 
+@cache
+def _standard_cycle(key: str) -> Cycle:
+    title, src = STANDARD_CYCLES[key]
+    c = read_cycle_csv(_cycles_dir() / f"{key}.csv", name=key, source_note=src)
+    for arr in (c.time_s, c.speed_mps):
+        arr.flags.writeable = False  # shared between callers
+    return Cycle(c.name, c.time_s, c.speed_mps, c.grade_pct, src, title)
+
+
 def load_cycle(name_or_path: str | Path | Cycle) -> Cycle:
     """Load a shipped cycle by name (see :func:`list_cycles`) or a cycle CSV by path.
 
@@ -201,9 +211,7 @@ def load_cycle(name_or_path: str | Path | Cycle) -> Cycle:
     s = str(name_or_path)
     key = s.lower()
     if key in STANDARD_CYCLES:
-        title, src = STANDARD_CYCLES[key]
-        c = read_cycle_csv(_cycles_dir() / f"{key}.csv", name=key, source_note=src)
-        return Cycle(c.name, c.time_s, c.speed_mps, c.grade_pct, src, title)
+        return _standard_cycle(key)
     p = Path(s)
     if not p.is_file():
         raise EvsimInputError(f"unknown cycle: not a shipped cycle ({', '.join(STANDARD_CYCLES)})"

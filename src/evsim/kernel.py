@@ -28,11 +28,13 @@ from .physics.auxiliaries import aux_power_demand_w
 from .physics.battery import (
     cell_current_from_power_a,
     cell_power_limits_w,
+    charge_limited_currents_a,
     effective_current_a,
     pack_current_a,
     pack_voltage_v,
     polarisation_voltage_step_v,
     soc_step,
+    terminal_power_w,
     terminal_voltage_v,
 )
 from .physics.braking import (
@@ -207,13 +209,17 @@ def run(p, mm_t, mm_w, mm_eta, im_t, im_w, im_eta, cell_soc, cell_tab, speed_ref
             eta_mi = _map_efficiency(mm_t, mm_w, mm_eta, im_t, im_w, im_eta, torque, w_m)
         p_aux = aux_dev_hv_w + aux_extra_w[k]
         p_max_c, p_min_c = cell_power_limits_w(src_v, r0, p[P_VMIN], p[P_VMAX])
-        p_max = p_max_c * n_cells
-        p_min = p_min_c * n_cells
+        # Charge left in the cell bounds the current too, so SoC stays within 0..1.
+        i_hi, i_lo = charge_limited_currents_a(soc, p[P_CAP], p[P_ETA_COUL], dt_s)
+        p_max = min(p_max_c, terminal_power_w(src_v, r0, i_hi)) * n_cells
+        p_min = max(p_min_c, terminal_power_w(src_v, r0, i_lo)) * n_cells
+        if p_aux > p_max:
+            p_aux = max(p_max, 0.0)  # an empty pack cannot feed the auxiliaries either
         p_el = electrical_power_w(torque * w_m, eta_mi)
         for _ in range(3):
             if torque > 0.0 and p_el + p_aux > p_max:
                 avail = p_max - p_aux
-                torque = torque * max(avail, 0.0) / p_el
+                torque = torque * max(avail, 0.0) / p_el if p_el > 0.0 else 0.0
                 if torque > 0.0:
                     eta_mi = _map_efficiency(mm_t, mm_w, mm_eta, im_t, im_w, im_eta, torque,
                                              w_m)
@@ -232,8 +238,7 @@ def run(p, mm_t, mm_w, mm_eta, im_t, im_w, im_eta, cell_soc, cell_tab, speed_ref
             else:
                 break
 
-        # ---- transmission (eq 21) and longitudinal dynamics (eq 23-26, 28)
-        f_t = tractive_force_n(torque, gear, eta_g, r) if torque > 0.0 else 0.0
+        # ---- longitudinal dynamics (eq 23-26, 28): resistances at the present speed
         angle = grade_angle_rad(grade_pct[k])
         f_grade = grade_resistance_n(mass, g, angle)
         if p[P_COAST] > 0.5:
@@ -244,22 +249,35 @@ def run(p, mm_t, mm_w, mm_eta, im_t, im_w, im_eta, cell_soc, cell_tab, speed_ref
             crr = rolling_resistance_coefficient(v, p[P_CRR0], p[P_CRR_VS])
             f_roll = rolling_resistance_n(crr, mass, g, angle)
             f_aero = aerodynamic_drag_n(p[P_RHO], p[P_AREA], p[P_CD], v, p[P_WIND])
-        if v <= 0.0 and f_t - f_grade <= f_roll:
-            f_roll_eff = max(f_t - f_grade, 0.0)  # static: rolling resistance never pushes back
-        else:
-            f_roll_eff = f_roll
-        accel = (f_t - f_regen - f_fric - f_aero - f_roll_eff - f_grade) / delta_m
-        v_next = v + accel * dt_s
-        if v_next < 0.0:
-            # The brakes (or resistances) stop the car within the step: the friction
-            # brake absorbs only what it takes to stop.
-            v_next = 0.0
-            accel = -v / dt_s
-            f_fric = f_t - f_regen - f_aero - f_roll_eff - f_grade - delta_m * accel
-        v_avg = 0.5 * (v + v_next)
-        w_avg = motor_speed_radps(v_avg, gear, r)
-        p_mech = torque * w_avg
-        p_el = electrical_power_w(p_mech, eta_mi) if torque != 0.0 else 0.0
+
+        # ---- transmission (eq 21), acceleration and the new speed. The power drawn
+        # over the step follows the mean speed; if that exceeds the battery's limit the
+        # torque is cut back and the step solved again.
+        for _ in range(4):
+            f_t = tractive_force_n(torque, gear, eta_g, r) if torque > 0.0 else 0.0
+            # At standstill rolling resistance is static: it holds the car, never pushes.
+            static = v <= 0.0 and f_t - f_grade <= f_roll
+            f_roll_eff = max(f_t - f_grade, 0.0) if static else f_roll
+            f_fric_eff = f_fric
+            accel = (f_t - f_regen - f_fric - f_aero - f_roll_eff - f_grade) / delta_m
+            v_next = v + accel * dt_s
+            if v_next < 0.0:
+                # The car stops within the step: the friction brake absorbs only what
+                # it takes to stop.
+                v_next = 0.0
+                accel = -v / dt_s
+                f_fric_eff = f_t - f_regen - f_aero - f_roll_eff - f_grade - delta_m * accel
+            v_avg = 0.5 * (v + v_next)
+            p_mech = torque * motor_speed_radps(v_avg, gear, r)
+            p_el = electrical_power_w(p_mech, eta_mi) if torque != 0.0 else 0.0
+            if torque > 0.0 and p_el > 0.0 and p_el + p_aux > p_max * (1.0 + 1e-12):
+                torque = torque * max(p_max - p_aux, 0.0) / p_el
+                if torque > 0.0:
+                    eta_mi = _map_efficiency(mm_t, mm_w, mm_eta, im_t, im_w, im_eta, torque,
+                                             w_m)
+            else:
+                break
+        f_fric = f_fric_eff
 
         # ---- battery (eq 13-18)
         p_bat = p_el + p_aux
@@ -267,7 +285,8 @@ def run(p, mm_t, mm_w, mm_eta, im_t, im_w, im_eta, cell_soc, cell_tab, speed_ref
         v_t = terminal_voltage_v(ocv, r0, i_cell, v1)
         i_eff = effective_current_a(i_cell, p[P_ETA_COUL])
         v1 = polarisation_voltage_step_v(v1, i_cell, r1, c1, dt_s)
-        soc = soc_step(soc, i_eff, p[P_CAP], dt_s)
+        # The current limits above keep SoC in 0..1; the clamp only removes round-off.
+        soc = min(max(soc_step(soc, i_eff, p[P_CAP], dt_s), 0.0), 1.0)
 
         # ---- record the step
         row[C_ACC] = accel

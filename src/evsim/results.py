@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from . import kernel as K
+from . import kernel as kn
 from .physics.energy import battery_energy_wh, consumption_wh_per_km
 
 if TYPE_CHECKING:
@@ -55,7 +55,7 @@ class Result:
 
     def channel(self, name: str) -> np.ndarray:
         """One time series by its name in :data:`evsim.kernel.CHANNELS`."""
-        return self.data[:, K.CHANNELS.index(name)]
+        return self.data[:, kn.CHANNELS.index(name)]
 
     def _wh(self, idx: int) -> float:
         return float(self.acc[idx] / J_PER_WH)
@@ -63,7 +63,20 @@ class Result:
     @property
     def distance_km(self) -> float:
         """Distance driven [km]."""
-        return float(self.acc[K.A_DIST] / 1000.0)
+        return float(self.acc[kn.A_DIST] / 1000.0)
+
+    @property
+    def released_energy_wh(self) -> float:
+        """Kinetic and potential energy given up over the steps in which the car lost them [W h].
+
+        An upper bound of what regeneration can return.
+        """
+        return self._wh(kn.A_RELEASED)
+
+    @property
+    def regen_wheel_energy_wh(self) -> float:
+        """Energy taken from the wheels by regenerative braking [W h]."""
+        return self._wh(kn.A_REGEN_WHEEL)
 
     @property
     def battery_energy_wh(self) -> float:
@@ -73,7 +86,7 @@ class Result:
 
     @property
     def breakdown_wh(self) -> dict[str, float]:
-        b = {name: self._wh(getattr(K, idx)) for name, idx in (
+        b = {name: self._wh(getattr(kn, idx)) for name, idx in (
             ("aero", "A_AERO"), ("rolling", "A_ROLL"), ("grade", "A_GRADE"),
             ("inertia", "A_INERTIA"), ("friction_brakes", "A_FRIC"),
             ("motor_inverter_losses", "A_MLOSS"), ("transmission_losses", "A_TLOSS"),
@@ -108,7 +121,7 @@ class Result:
 
         ref = self.channel("speed_ref_mps") * 3.6
         v = self.channel("speed_mps") * 3.6
-        half = int(round(time_tol_s / self.dt_s))
+        half = round(time_tol_s / self.dt_s)
         padded = np.pad(ref, half, mode="edge")
         win = sliding_window_view(padded, 2 * half + 1)
         outside = (v > win.max(axis=1) + speed_tol_kmh) | (v < win.min(axis=1) - speed_tol_kmh)
@@ -129,11 +142,11 @@ class Result:
             "mass_kg": self.vehicle.body.mass_kg,
             "battery_energy_wh": e,
             "consumption_wh_per_km": consumption_wh_per_km(e, self.distance_km),
-            "traction_energy_wh": self._wh(K.A_TRAC),
-            "regen_energy_wh": self._wh(K.A_REGEN),
-            "aux_energy_wh": self._wh(K.A_AUX),
-            "battery_out_wh": self._wh(K.A_BOUT),
-            "battery_in_wh": self._wh(K.A_BIN),
+            "traction_energy_wh": self._wh(kn.A_TRAC),
+            "regen_energy_wh": self._wh(kn.A_REGEN),
+            "aux_energy_wh": self._wh(kn.A_AUX),
+            "battery_out_wh": self._wh(kn.A_BOUT),
+            "battery_in_wh": self._wh(kn.A_BIN),
             "aux_devices": list(self.aux_devices),
             "soc_start": float(soc[0]),
             "soc_end": float(soc[-1]),
@@ -149,7 +162,7 @@ class Result:
         """The time series, one row per step, indexed by ``time_s``."""
         import pandas as pd
 
-        df = pd.DataFrame(self.data, columns=list(K.CHANNELS))
+        df = pd.DataFrame(self.data, columns=list(kn.CHANNELS))
         df.insert(0, "time_s", self.time_s)
         df["speed_kmh"] = df["speed_mps"] * 3.6
         df["speed_ref_kmh"] = df["speed_ref_mps"] * 3.6

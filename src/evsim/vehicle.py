@@ -10,6 +10,7 @@ vehicle file, relative to it.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -493,7 +494,22 @@ def _compile(v: Vehicle) -> CompiledVehicle:
     p[P_ETA_COUL] = v.battery.coulombic_efficiency
     p[P_ETA_DCDC] = v.auxiliaries.dcdc_efficiency
     p[P_ETA_12V] = v.auxiliaries.lv_battery_efficiency
-    mm = read_efficiency_map(v.resolve(v.motor.efficiency_map))
-    im = read_efficiency_map(v.resolve(v.motor.inverter_efficiency_map))
-    soc, table = read_cell_table(v.resolve(v.battery.cell_table))
+    mm = _cached(read_efficiency_map, v.resolve(v.motor.efficiency_map))
+    im = _cached(read_efficiency_map, v.resolve(v.motor.inverter_efficiency_map))
+    soc, table = _cached(read_cell_table, v.resolve(v.battery.cell_table))
     return CompiledVehicle(p, mm, im, soc, table)
+
+
+_TABLE_CACHE: dict[tuple, Any] = {}
+
+
+def _cached(reader: Callable[[Path], Any], path: Path) -> Any:
+    """Read a component table once per file version (path, size, modification time)."""
+    try:
+        st = path.stat()
+    except OSError:
+        return reader(path)  # the reader reports the missing file
+    key = (reader.__name__, str(path), st.st_size, st.st_mtime_ns)
+    if key not in _TABLE_CACHE:
+        _TABLE_CACHE[key] = reader(path)
+    return _TABLE_CACHE[key]

@@ -109,6 +109,35 @@ def cell_power_limits_w(open_circuit_v: float, r0_ohm: float, voltage_min_v: flo
 
 
 @njit(cache=True)
+def charge_limited_currents_a(soc: float, capacity_ah: float, coulombic_efficiency: float,
+                              dt_s: float) -> tuple[float, float]:
+    """Cell currents that would empty or fill the cell within one step (eq 18 inverted).
+
+    Bounding the current by these keeps the SoC of eq 18 within 0..1.
+
+    Returns
+    -------
+    i_discharge_max_a : float
+        Largest discharge current (>= 0) [A].
+    i_charge_max_a : float
+        Largest charge current, as a negative number (<= 0) [A].
+    """
+    i_dis = max(soc, 0.0) * 3600.0 * capacity_ah / dt_s * coulombic_efficiency
+    i_chg = -max(1.0 - soc, 0.0) * 3600.0 * capacity_ah / dt_s / coulombic_efficiency
+    return i_dis, i_chg
+
+
+@njit(cache=True)
+def terminal_power_w(open_circuit_v: float, r0_ohm: float, current_a: float) -> float:
+    """Terminal power at a current, the inverse of eq 17: ``P = (V_OC - R_0*I)*I``.
+
+    The current is held at or below the maximum-power point ``V_OC/(2*R_0)``.
+    """
+    i = min(current_a, open_circuit_v / (2.0 * r0_ohm))
+    return (open_circuit_v - r0_ohm * i) * i
+
+
+@njit(cache=True)
 def effective_current_a(current_a: float, coulombic_efficiency: float) -> float:
     """Current adjusted by the charge/discharge efficiency (section 2.2.5).
 

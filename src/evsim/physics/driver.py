@@ -38,9 +38,10 @@ def pi_driver_step(error_mps: float, integral_mps_s: float, p_gain: float, i_gai
     """One step of the saturated PI driver with anti-windup (eq 6).
 
     The integral advances by ``error*dt`` and the command is clamped to +-100 %.
-    Anti-windup by conditional integration: when the clamped command is
-    saturated and the error would drive it further into saturation, the
-    integral is held.
+    Anti-windup by conditional integration: while the error drives the command
+    beyond a limit, the integral advances no further than the value that puts the
+    command exactly at that limit, and never moves back (it is held once the
+    command is saturated already).
 
     Returns
     -------
@@ -51,13 +52,13 @@ def pi_driver_step(error_mps: float, integral_mps_s: float, p_gain: float, i_gai
     """
     trial = integral_mps_s + error_mps * dt_s
     u = pi_command_pct(error_mps, trial, p_gain, i_gain)
-    if u > COMMAND_LIMIT_PCT:
-        if error_mps > 0.0:
-            trial = integral_mps_s
+    if u > COMMAND_LIMIT_PCT and error_mps > 0.0:
+        at_limit = (COMMAND_LIMIT_PCT - p_gain * error_mps) / i_gain if i_gain > 0.0 else trial
+        trial = max(integral_mps_s, min(at_limit, trial))
         u = pi_command_pct(error_mps, trial, p_gain, i_gain)
-    elif u < -COMMAND_LIMIT_PCT:
-        if error_mps < 0.0:
-            trial = integral_mps_s
+    elif u < -COMMAND_LIMIT_PCT and error_mps < 0.0:
+        at_limit = (-COMMAND_LIMIT_PCT - p_gain * error_mps) / i_gain if i_gain > 0.0 else trial
+        trial = min(integral_mps_s, max(at_limit, trial))
         u = pi_command_pct(error_mps, trial, p_gain, i_gain)
     u = min(max(u, -COMMAND_LIMIT_PCT), COMMAND_LIMIT_PCT)
     return u, trial

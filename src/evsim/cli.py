@@ -55,20 +55,45 @@ def _parse_coastdown(text: str) -> dict[str, Any]:
             "road_load.coastdown": {"a_lbf": a, "b_lbf_per_mph": b, "c_lbf_per_mph2": c}}
 
 
-def _write_atomic(path: str, writer: Callable[[str], None]) -> None:
-    """Write via a temporary file beside ``path``, renamed into place when complete."""
+PLOT_FORMATS = ("png", "pdf", "svg", "jpg", "jpeg", "eps", "ps", "tif", "tiff", "webp")
+
+
+def _check_output(path: str, what: str, formats: tuple[str, ...] | None = None) -> str:
+    """Check an output path before any work is done; return the file format for plots."""
     target = Path(path)
     parent = target.parent if str(target.parent) else Path(".")
     if not parent.is_dir():
-        raise EvsimInputError("output folder does not exist", source=str(path))
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=target.suffix, dir=parent)
-    os.close(fd)
+        raise EvsimInputError("output folder does not exist", source=path, field=what)
+    if target.is_dir():
+        raise EvsimInputError("output path is a folder, not a file", source=path, field=what)
+    fmt = target.suffix[1:].lower()
+    if formats is not None:
+        fmt = fmt or "png"
+        if fmt not in formats:
+            raise EvsimInputError(f"unsupported plot format (use one of {', '.join(formats)})",
+                                  source=path, field=what, value=target.suffix)
+    return fmt
+
+
+def _write_all_or_none(outputs: list[tuple[str, Callable[[str], None]]]) -> None:
+    """Write every output to a temporary file beside it, then rename them all into place.
+
+    If any writer fails, no output file is created (nor left half written).
+    """
+    temps: list[tuple[str, str]] = []
     try:
-        writer(tmp)
-        os.replace(tmp, target)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+        for path, writer in outputs:
+            target = Path(path)
+            parent = target.parent if str(target.parent) else Path(".")
+            fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=parent)
+            os.close(fd)
+            temps.append((tmp, path))
+            writer(tmp)
+        for tmp, path in temps:
+            os.replace(tmp, path)
+    finally:
+        for tmp, _ in temps:
+            Path(tmp).unlink(missing_ok=True)
 
 
 def _jsonable(x: Any) -> Any:
@@ -94,14 +119,17 @@ def _cmd_run(args: argparse.Namespace) -> int:
     dt = _float_arg(args.dt, "--dt")
     soc = _float_arg(args.soc_start, "--soc-start") if args.soc_start is not None else None
     aux_w = _float_arg(args.aux_power_w, "--aux-power-w")
-    for out in (args.trace, args.plot):
-        if out and not (Path(out).parent if str(Path(out).parent) else Path(".")).is_dir():
-            raise EvsimInputError("output folder does not exist", source=out)
-    res = simulate(vehicle, args.cycle, dt_s=dt, aux=args.aux, soc_start=soc, aux_power_w=aux_w)
     if args.trace:
-        _write_atomic(args.trace, lambda p: res.to_pandas().to_csv(p, float_format="%.6g"))
+        _check_output(args.trace, "--trace")
+    plot_fmt = _check_output(args.plot, "--plot", PLOT_FORMATS) if args.plot else ""
+    res = simulate(vehicle, args.cycle, dt_s=dt, aux=args.aux, soc_start=soc, aux_power_w=aux_w)
+    outputs: list[tuple[str, Callable[[str], None]]] = []
+    if args.trace:
+        outputs.append((args.trace,
+                        lambda p: res.to_pandas().to_csv(p, float_format="%.6g")))
     if args.plot:
-        _write_atomic(args.plot, lambda p: res.plot(p))
+        outputs.append((args.plot, lambda p: res.plot(p, fmt=plot_fmt)))
+    _write_all_or_none(outputs)
     s = res.summary
     if args.json:
         print(json.dumps(_jsonable(s), indent=2))

@@ -169,13 +169,16 @@ class Result:
         df["battery_energy_wh"] = np.cumsum(df["battery_power_w"].to_numpy()) * self.dt_s / 3600
         return df.set_index("time_s")
 
-    def plot(self, path: str | Path | None = None):
+    def plot(self, path: str | Path | None = None, *, fmt: str | None = None):
         """Speed (reference and actual), battery power and SoC against time.
 
         Parameters
         ----------
         path : str or path, optional
-            Where to save the figure (PNG, PDF, SVG by extension).
+            Where to save the figure.
+        fmt : str, optional
+            File format (``png``, ``pdf``, ``svg``, ...); by default from the
+            extension of ``path``.
 
         Returns
         -------
@@ -204,6 +207,6 @@ class Result:
                      f"{s['distance_km']:.2f} km")
         fig.tight_layout()
         if path is not None:
-            fig.savefig(path, dpi=110)
+            fig.savefig(path, dpi=110, format=fmt)
             plt.close(fig)
         return fig

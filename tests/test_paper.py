@@ -1,7 +1,7 @@
 """``evsim paper``: the reproduction of Tables 2, 4 and 5 of Miri, Fotouhi & Ewin (2021).
 
 The paper's numbers are transcribed here from the paper itself
-(/work/shared/reference/paper-miri-fotouhi-ewin-2021.txt), not from evsim.
+(Int J Energy Res 45 (2021) 501-520, Tables 2, 4 and 5), not from evsim.
 """
 
 from __future__ import annotations

@@ -332,9 +332,10 @@ def build_drive_tables(shared: Path, out: Path) -> None:
             f"combined {combined[i, j]:.4f}"
         )
     for name, eta in (("motor", eta_m), ("inverter", eta_i)):
-        floor = np.argwhere(eta <= EFFICIENCY_FLOOR)
-        where = ", ".join(f"({TORQUE_GRID_NM[i]}, {SPEED_GRID_RPM[j]})" for i, j in floor)
-        print(f"{name} points at the {EFFICIENCY_FLOOR} floor (Nm, rpm): {where or 'none'}")
+        floor = eta <= EFFICIENCY_FLOOR
+        rows = sorted({int(TORQUE_GRID_NM[i]) for i in np.flatnonzero(floor.any(axis=1))})
+        print(f"{name}: {int(floor.sum())} points at the {EFFICIENCY_FLOOR} floor, "
+              f"in the rows T = {rows} Nm")
 
     label = "torque_nm\\speed_rpm"
     write_csv(efficiency_frame(eta_m), out / "i3_motor_efficiency.csv", index_label=label)

@@ -187,14 +187,13 @@ def _cmd_vehicles(args: argparse.Namespace) -> int:
     for name in list_presets():
         v = load_vehicle(name)
         rows.append({"name": name, "mass_kg": v.body.mass_kg, "road_load": v.road_load.model,
-                     "description": " ".join(v.description.split()),
-                     "source": v.sources.get("body.mass_kg", "")})
+                     "description": " ".join(v.description.split()), "source": v.reference})
     if args.json:
         print(json.dumps(rows, indent=2))
         return 0
+    print(f"{'name':<18s} {'mass kg':>8s}  {'road load':<10s} source")
     for r in rows:
-        print(f"{r['name']:<18s} {r['mass_kg']:7.1f} kg  road load: {r['road_load']:<9s} "
-              f"{r['description']}")
+        print(f"{r['name']:<18s} {r['mass_kg']:8.1f}  {r['road_load']:<10s} {r['source']}")
     return 0
 
 

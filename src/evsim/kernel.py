@@ -129,16 +129,40 @@ N_ACC = len(ACCUMULATORS)
 
 
 @njit(cache=True)
-def _map_efficiency(mm_t, mm_w, mm_eta, im_t, im_w, im_eta, torque_nm, speed_radps):
+def _map_efficiency(mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray, im_t: np.ndarray,
+                    im_w: np.ndarray, im_eta: np.ndarray, torque_nm: float,
+                    speed_radps: float) -> float:
     """Combined machine x inverter efficiency at an operating point (Figure 2A-B)."""
     return (interp2(mm_t, mm_w, mm_eta, torque_nm, speed_radps)
             * interp2(im_t, im_w, im_eta, torque_nm, speed_radps))
 
 
 @njit(cache=True)
-def run(p, mm_t, mm_w, mm_eta, im_t, im_w, im_eta, cell_soc, cell_tab, speed_ref_mps,
-        grade_pct, aux_extra_w, aux_device_w, dt_s, soc_start, out, acc):
+def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
+        im_t: np.ndarray, im_w: np.ndarray, im_eta: np.ndarray, cell_soc: np.ndarray,
+        cell_tab: np.ndarray, speed_ref_mps: np.ndarray, grade_pct: np.ndarray,
+        aux_extra_w: np.ndarray, aux_device_w: float, dt_s: float, soc_start: float,
+        out: np.ndarray, acc: np.ndarray) -> None:
     """Simulate the whole schedule; fill ``out[n, N_CHANNELS]`` and ``acc[N_ACC]``.
+
+    Parameters
+    ----------
+    p : numpy.ndarray
+        Vehicle parameters, indexed by the ``P_*`` constants of :mod:`evsim.vehicle`.
+    mm_t, mm_w, mm_eta : numpy.ndarray
+        Machine efficiency map: torque grid [N m], speed grid [rad/s], efficiency [-].
+    im_t, im_w, im_eta : numpy.ndarray
+        Inverter efficiency map, the same layout.
+    cell_soc, cell_tab : numpy.ndarray
+        Cell table: SoC grid [-] and columns OCV [V], R0 [ohm], R1 [ohm], C1 [F].
+    speed_ref_mps, grade_pct, aux_extra_w : numpy.ndarray
+        Per-step reference speed [m/s], grade [%] and extra HV load [W].
+    aux_device_w : float
+        Power of the switched-on devices of Table 3, P_Ac of eq 12 [W].
+    dt_s, soc_start : float
+        Time step [s] and initial SoC [-].
+    out, acc : numpy.ndarray
+        Preallocated outputs (:func:`allocate`).
 
     Row k of ``out`` holds the state at the start of step k and the step's
     powers and forces (the last row: the final state, zero power).

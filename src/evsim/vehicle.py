@@ -158,6 +158,7 @@ class Vehicle(_Section):
 
     name: str
     description: str = ""
+    reference: str = ""
     body: Body
     road_load: RoadLoad = RoadLoad()
     environment: Environment = Environment()

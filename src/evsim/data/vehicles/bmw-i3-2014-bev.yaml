@@ -6,6 +6,7 @@ name: bmw-i3-2014-bev
 description: >-
   2014 BMW i3 60 Ah BEV: the paper's powertrain, road load F = A + B v + C v^2
   from the US EPA test car list (MY2014) at the 3125 lb equivalent test weight.
+reference: "US EPA Test Car List MY2014 (road load, test weight); powertrain as bmw-i3-2014-rex"
 
 body:
   mass_kg: 1417.5

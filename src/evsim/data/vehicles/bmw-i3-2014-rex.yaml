@@ -5,6 +5,7 @@ name: bmw-i3-2014-rex
 description: >-
   2014 BMW i3 60 Ah REx as modelled by Miri, Fotouhi & Ewin (2021): Table 1,
   road load by eq 24-25 and 28, delta = 1.15, 55 kW regeneration at the wheels.
+reference: "Miri, Fotouhi & Ewin, Int J Energy Res 45 (2021) 501-520, Table 1"
 
 body:
   mass_kg: 1390.0

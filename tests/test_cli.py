@@ -249,7 +249,8 @@ def test_vehicles_text(run_cli):
     proc = run_cli("vehicles")
     assert proc.returncode == 0, proc.stderr
     assert REX_PRESET in proc.stdout and BEV_PRESET in proc.stdout
-    assert "1390.0 kg" in proc.stdout and "1417.5 kg" in proc.stdout
+    assert "1390.0" in proc.stdout and "1417.5" in proc.stdout  # Table 1 EU curb; 3125 lb
+    assert "Miri" in proc.stdout and "EPA" in proc.stdout  # each preset names its source
 
 
 def test_vehicles_json(run_cli):

@@ -131,3 +131,26 @@ def test_more_aux_load_more_energy(rex):
     # Hand check: 500 W over the 1369 s UDDS is 500*1369/3600 = 190.14 Wh drawn at the
     # terminals; the traction part is unchanged, so the step is that within 1 Wh.
     assert e[1] - e[0] == pytest.approx(190.14, abs=1.0)
+
+
+@SETTINGS
+@given(case=inputs, v_min=st.floats(2.7, 3.7), v_max=st.floats(3.75, 4.2))
+def test_terminal_voltage_respects_cut_offs(case, v_min, v_max, rex, bev):
+    """Power is limited at the cut-off voltages (section 2.2.5): the pack's terminal voltage
+    never leaves [N_s*V_min, N_s*V_max], however narrow the window is made."""
+    base = rex if case["preset"] == "rex" else bev
+    v = base.with_overrides({"body.mass_kg": case["mass_kg"],
+                             "battery.cell_voltage_min_v": v_min,
+                             "battery.cell_voltage_max_v": v_max})
+    r = evsim.simulate(v, case["cycle"], dt_s=case["dt_s"], soc_start=case["soc_start"],
+                       aux_power_w=case["aux_power_w"])
+    n_s = v.battery.cells_series
+    volts = r.channel("battery_voltage_v")[:-1]
+    current = r.channel("battery_current_a")[:-1]
+    # 1e-6 V per cell: the limits are solved in closed form, so only round-off and the
+    # mean-speed correction of a step's power (a few 1e-12 relative) remain.
+    tol = 1e-6 * n_s
+    loaded = current > 0.0
+    assert np.all(volts[loaded] >= n_s * v_min - tol)
+    charging = current < 0.0
+    assert np.all(volts[charging] <= n_s * v_max + tol)

@@ -239,18 +239,15 @@ def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
         p_min = max(p_min_c, terminal_power_w(src_v, r0, i_lo)) * n_cells
         if p_aux > p_max:
             p_aux = max(p_max, 0.0)  # an empty pack cannot feed the auxiliaries either
-        p_el = electrical_power_w(torque * w_m, eta_mi)
-        for _ in range(3):
-            if torque > 0.0 and p_el + p_aux > p_max:
-                avail = p_max - p_aux
-                torque = torque * max(avail, 0.0) / p_el if p_el > 0.0 else 0.0
-                if torque > 0.0:
-                    eta_mi = _map_efficiency(mm_t, mm_w, mm_eta, im_t, im_w, im_eta, torque,
-                                             w_m)
+        # Regeneration beyond what the battery can take goes to the friction brake.
+        # (Traction beyond the battery's limit is cut back below, once the step's
+        # mean speed is known.)
+        if torque < 0.0:
+            for _ in range(3):
                 p_el = electrical_power_w(torque * w_m, eta_mi)
-            elif torque < 0.0 and p_el + p_aux < p_min:
-                avail = p_min - p_aux  # most negative power the battery can take
-                scale = min(max(avail / p_el, 0.0), 1.0) if p_el < 0.0 else 0.0
+                if p_el + p_aux >= p_min or p_el >= 0.0:
+                    break
+                scale = min(max((p_min - p_aux) / p_el, 0.0), 1.0)
                 moved = f_regen * (1.0 - scale)
                 f_regen -= moved
                 f_fric += moved
@@ -258,9 +255,6 @@ def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
                 if torque < 0.0:
                     eta_mi = _map_efficiency(mm_t, mm_w, mm_eta, im_t, im_w, im_eta, torque,
                                              w_m)
-                p_el = electrical_power_w(torque * w_m, eta_mi)
-            else:
-                break
 
         # ---- longitudinal dynamics (eq 23-26, 28): resistances at the present speed
         angle = grade_angle_rad(grade_pct[k])
@@ -276,8 +270,8 @@ def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
 
         # ---- transmission (eq 21), acceleration and the new speed. The power drawn
         # over the step follows the mean speed; if that exceeds the battery's limit the
-        # torque is cut back and the step solved again.
-        for _ in range(4):
+        # torque is cut back and the step solved again (the last pass is kept as is).
+        for it in range(4):
             f_t = tractive_force_n(torque, gear, eta_g, r) if torque > 0.0 else 0.0
             # At standstill rolling resistance is static: it holds the car, never pushes.
             static = v <= 0.0 and f_t - f_grade <= f_roll
@@ -294,7 +288,8 @@ def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
             v_avg = 0.5 * (v + v_next)
             p_mech = torque * motor_speed_radps(v_avg, gear, r)
             p_el = electrical_power_w(p_mech, eta_mi) if torque != 0.0 else 0.0
-            if torque > 0.0 and p_el > 0.0 and p_el + p_aux > p_max * (1.0 + 1e-12):
+            if (it < 3 and torque > 0.0 and p_el > 0.0
+                    and p_el + p_aux > p_max * (1.0 + 1e-12)):
                 torque = torque * max(p_max - p_aux, 0.0) / p_el
                 if torque > 0.0:
                     eta_mi = _map_efficiency(mm_t, mm_w, mm_eta, im_t, im_w, im_eta, torque,

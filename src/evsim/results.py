@@ -19,6 +19,14 @@ if TYPE_CHECKING:
 
 J_PER_WH = 3600.0
 
+#: The energy breakdown: name -> accumulator of the kernel.
+BREAKDOWN = {
+    "aero": kn.A_AERO, "rolling": kn.A_ROLL, "grade": kn.A_GRADE, "inertia": kn.A_INERTIA,
+    "friction_brakes": kn.A_FRIC, "motor_inverter_losses": kn.A_MLOSS,
+    "transmission_losses": kn.A_TLOSS, "battery_losses": kn.A_BLOSS,
+    "auxiliaries": kn.A_AUX, "regen_recovered": kn.A_REGEN,
+}
+
 #: Terms of the breakdown whose sum is the net battery terminal energy.
 AUDIT_TERMS = ("aero", "rolling", "grade", "inertia", "friction_brakes",
                "motor_inverter_losses", "transmission_losses", "auxiliaries")
@@ -86,13 +94,7 @@ class Result:
 
     @property
     def breakdown_wh(self) -> dict[str, float]:
-        b = {name: self._wh(getattr(kn, idx)) for name, idx in (
-            ("aero", "A_AERO"), ("rolling", "A_ROLL"), ("grade", "A_GRADE"),
-            ("inertia", "A_INERTIA"), ("friction_brakes", "A_FRIC"),
-            ("motor_inverter_losses", "A_MLOSS"), ("transmission_losses", "A_TLOSS"),
-            ("battery_losses", "A_BLOSS"), ("auxiliaries", "A_AUX"),
-            ("regen_recovered", "A_REGEN"))}
-        return b
+        return {name: self._wh(idx) for name, idx in BREAKDOWN.items()}
 
     @property
     def audit(self) -> dict[str, float]:

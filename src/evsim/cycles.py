@@ -9,7 +9,7 @@ loads as a custom cycle; time need not be evenly spaced.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import cache
 from importlib import resources
 from pathlib import Path
@@ -73,7 +73,6 @@ class Cycle:
     grade_pct: np.ndarray | None = None
     source: str = ""
     title: str = ""
-    extra: dict = field(default_factory=dict)
 
     @property
     def duration_s(self) -> float:

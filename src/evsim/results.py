@@ -150,6 +150,8 @@ class Result:
             "battery_out_wh": self._wh(kn.A_BOUT),
             "battery_in_wh": self._wh(kn.A_BIN),
             "aux_devices": list(self.aux_devices),
+            "aux_device_power_w": self.aux_device_power_w,
+            "aux_extra_power_w": self.aux_power_w,
             "soc_start": float(soc[0]),
             "soc_end": float(soc[-1]),
             "max_speed_error_kmh": float(np.max(np.abs(err))),

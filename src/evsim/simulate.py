@@ -28,7 +28,9 @@ def resolve_aux(vehicle: Vehicle, cycle: Cycle, aux: AuxSpec) -> list[str]:
     ``None`` or ``"none"``: no device (the paper's case 1). ``"case2"``: the
     devices the paper's case 2 switches on for this test (section 3.1,
     ``auxiliaries.case2`` in the vehicle file). Otherwise device names from
-    Table 3, as a list or comma-separated.
+    Table 3, as a list or comma-separated; they are checked against the
+    vehicle's devices when their power is summed
+    (:meth:`evsim.Vehicle.aux_devices_power_w`).
     """
     if aux is None:
         return []
@@ -41,7 +43,6 @@ def resolve_aux(vehicle: Vehicle, cycle: Cycle, aux: AuxSpec) -> list[str]:
         names = [a.strip() for a in aux.split(",") if a.strip()]
     else:
         names = list(aux)
-    vehicle.aux_devices_power_w(names)  # validates the names
     return names
 
 

@@ -44,14 +44,19 @@ def bench_in_process(repeat: int) -> None:
     cv = v.compile()
     t, vref, grade = c.resample(0.1)
     out, acc = kernel.allocate(t.size)
-    aux = vref * 0.0
+    inputs = kernel.allocate_inputs(t.size)
+    inputs[:, kernel.I_VREF] = vref
+    inputs[:, kernel.I_GRADE] = grade
+    inputs[:, kernel.I_RHO] = v.environment.air_density_kgpm3
+    inputs[:, kernel.I_RFAC] = 1.0
     ktimes = []
     for _ in range(repeat):
         t0 = time.perf_counter()
         kernel.run(cv.params, cv.motor_map.torque_nm, cv.motor_map.speed_radps,
                    cv.motor_map.efficiency, cv.inverter_map.torque_nm,
-                   cv.inverter_map.speed_radps, cv.inverter_map.efficiency, cv.cell_soc,
-                   cv.cell_table, vref, grade, aux, 0.0, 0.1, 0.9, out, acc)
+                   cv.inverter_map.speed_radps, cv.inverter_map.efficiency,
+                   cv.no_load_speed_radps, cv.no_load_loss_w, cv.cell_soc, cv.cell_table,
+                   inputs, 0.0, 0.1, 0.9, out, acc)
         ktimes.append(time.perf_counter() - t0)
     print(f"in-process UDDS, dt 0.1 s ({t.size} steps), {repeat} runs:")
     print(f"  evsim.simulate   median {1e3 * statistics.median(times):7.2f} ms   "

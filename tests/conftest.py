@@ -135,7 +135,8 @@ def _rex_data() -> dict[str, Any]:
     """
     data = yaml.safe_load((PRESET_DIR / f"{REX_PRESET}.yaml").read_text(encoding="utf-8"))
     for section, key in (("motor", "efficiency_map"), ("motor", "inverter_efficiency_map"),
-                         ("battery", "cell_table")):
+                         ("motor", "no_load_loss_table"), ("battery", "cell_table"),
+                         ("battery", "resistance_temperature_table")):
         data[section][key] = str((PRESET_DIR / data[section][key]).resolve())
     return data
 

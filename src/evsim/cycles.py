@@ -65,6 +65,17 @@ class Cycle:
         Road grade [%] (rise/run*100), or None for flat.
     source : str
         Where the schedule came from.
+    title : str
+        A longer description.
+    aux_power_w : numpy.ndarray or None
+        Extra electrical load drawn from the HV battery [W], for example measured
+        heating and air-conditioning power; None for none.
+    ambient_c : numpy.ndarray or None
+        Ambient temperature [degC]; None when not known (the caller's or the
+        vehicle's ambient applies).
+    dynamometer : bool
+        Driven on a chassis dynamometer: the road load is the dyno's setting, so
+        it does not follow the air density of the test cell.
     """
 
     name: str
@@ -73,6 +84,9 @@ class Cycle:
     grade_pct: np.ndarray | None = None
     source: str = ""
     title: str = ""
+    aux_power_w: np.ndarray | None = None
+    ambient_c: np.ndarray | None = None
+    dynamometer: bool = False
 
     @property
     def duration_s(self) -> float:
@@ -103,6 +117,16 @@ class Cycle:
         g = (np.interp(t + t0, self.time_s, self.grade_pct) if self.grade_pct is not None
              else np.zeros(n))
         return t, v, g
+
+    def resample_series(self, dt_s: float, values: np.ndarray | None,
+                        default: float) -> np.ndarray:
+        """A per-point series of this cycle (``aux_power_w``, ``ambient_c``) on the
+        :meth:`resample` grid; ``default`` everywhere when ``values`` is None."""
+        t0 = self.time_s[0]
+        n = int(np.floor(self.duration_s / dt_s + 1e-9)) + 1
+        if values is None:
+            return np.full(n, float(default))
+        return np.interp(np.arange(n) * dt_s + t0, self.time_s, values)
 
 
 def list_cycles() -> list[str]:
@@ -185,7 +209,9 @@ def _standard_cycle(key: str) -> Cycle:
     c = read_cycle_csv(_cycles_dir() / f"{key}.csv", name=key, source_note=src)
     for arr in (c.time_s, c.speed_mps):
         arr.flags.writeable = False  # shared between callers
-    return Cycle(c.name, c.time_s, c.speed_mps, c.grade_pct, src, title)
+    # The regulatory schedules are driven on a chassis dynamometer.
+    return Cycle(c.name, c.time_s, c.speed_mps, c.grade_pct, src, title, c.aux_power_w,
+                 c.ambient_c, dynamometer=True)
 
 
 def load_cycle(name_or_path: str | Path | Cycle) -> Cycle:

@@ -59,19 +59,22 @@ from .physics.dynamics import (
 )
 from .physics.machine import (
     electrical_power_w,
+    load_dependent_electrical_power_w,
     motor_torque_demand_nm,
     rpm_from_radps,
     torque_envelope_nm,
 )
 from .physics.transmission import motor_speed_radps, tractive_force_n
-from .tables import find_interval, interp1_col, interp2
+from .tables import find_interval, interp1, interp1_col, interp2
 from .vehicle import (
     P_AREA,
+    P_BASE_AUX,
     P_CAP,
     P_CD,
     P_CD_A,
     P_CD_B,
     P_CD_C,
+    P_CD_RHO,
     P_COAST,
     P_CRR0,
     P_CRR_VS,
@@ -85,6 +88,7 @@ from .vehicle import (
     P_KI,
     P_KP,
     P_MASS,
+    P_NOLOAD,
     P_NP,
     P_NS,
     P_PHI,
@@ -94,7 +98,6 @@ from .vehicle import (
     P_REGEN_SOC,
     P_REGEN_U1,
     P_REGEN_U2,
-    P_RHO,
     P_RWHEEL,
     P_TMAX,
     P_VMAX,
@@ -127,6 +130,12 @@ ACCUMULATORS = (
  A_BOUT, A_BIN, A_DIST, A_REGEN_WHEEL, A_RELEASED, A_CHEM) = range(len(ACCUMULATORS))
 N_ACC = len(ACCUMULATORS)
 
+# Per-step inputs (columns of the ``inputs`` array).
+INPUTS = ("speed_ref_mps", "grade_pct", "aux_extra_w", "air_density_kgpm3",
+          "resistance_factor")
+I_VREF, I_GRADE, I_AUX, I_RHO, I_RFAC = range(len(INPUTS))
+N_INPUTS = len(INPUTS)
+
 
 @njit(cache=True)
 def _map_efficiency(mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray, im_t: np.ndarray,
@@ -138,10 +147,21 @@ def _map_efficiency(mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray, im_t
 
 
 @njit(cache=True)
+def _drive_power_w(mech_w: float, eta: float, speed_radps: float, no_load: bool,
+                   nl_w: np.ndarray, nl_loss: np.ndarray) -> float:
+    """DC power of the drive: the full map loss, or only the part above the no-load
+    loss when the road load already holds that (coast-down road load)."""
+    if no_load:
+        return load_dependent_electrical_power_w(mech_w, eta,
+                                                 interp1(nl_w, nl_loss, abs(speed_radps)))
+    return electrical_power_w(mech_w, eta)
+
+
+@njit(cache=True)
 def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
-        im_t: np.ndarray, im_w: np.ndarray, im_eta: np.ndarray, cell_soc: np.ndarray,
-        cell_tab: np.ndarray, speed_ref_mps: np.ndarray, grade_pct: np.ndarray,
-        aux_extra_w: np.ndarray, aux_device_w: float, dt_s: float, soc_start: float,
+        im_t: np.ndarray, im_w: np.ndarray, im_eta: np.ndarray, nl_w: np.ndarray,
+        nl_loss: np.ndarray, cell_soc: np.ndarray, cell_tab: np.ndarray,
+        inputs: np.ndarray, aux_device_w: float, dt_s: float, soc_start: float,
         out: np.ndarray, acc: np.ndarray) -> None:
     """Simulate the whole schedule; fill ``out[n, N_CHANNELS]`` and ``acc[N_ACC]``.
 
@@ -153,10 +173,15 @@ def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
         Machine efficiency map: torque grid [N m], speed grid [rad/s], efficiency [-].
     im_t, im_w, im_eta : numpy.ndarray
         Inverter efficiency map, the same layout.
+    nl_w, nl_loss : numpy.ndarray
+        Drive no-load loss table: speed grid [rad/s], loss [W] (used when
+        ``p[P_NOLOAD]`` is set: the coast-down road load already holds it).
     cell_soc, cell_tab : numpy.ndarray
         Cell table: SoC grid [-] and columns OCV [V], R0 [ohm], R1 [ohm], C1 [F].
-    speed_ref_mps, grade_pct, aux_extra_w : numpy.ndarray
-        Per-step reference speed [m/s], grade [%] and extra HV load [W].
+    inputs : numpy.ndarray
+        Per-step inputs, ``inputs[k, I_*]`` (:data:`INPUTS`): reference speed [m/s],
+        grade [%], extra HV load [W], air density [kg/m^3] and the cell
+        resistance factor for the temperature [-].
     aux_device_w : float
         Power of the switched-on devices of Table 3, P_Ac of eq 12 [W].
     dt_s, soc_start : float
@@ -167,7 +192,7 @@ def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
     Row k of ``out`` holds the state at the start of step k and the step's
     powers and forces (the last row: the final state, zero power).
     """
-    n = speed_ref_mps.shape[0]
+    n = inputs.shape[0]
     mass = p[P_MASS]
     g = p[P_G]
     delta_m = p[P_DELTA] * mass
@@ -177,10 +202,11 @@ def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
     n_cells = p[P_NS] * p[P_NP]
     x_bmax = max_braking_force_n(mass, p[P_PHI], g)
     aux_dev_hv_w = aux_power_demand_w(aux_device_w, p[P_ETA_DCDC], p[P_ETA_12V])
+    no_load = p[P_NOLOAD] > 0.5
 
     for j in range(N_ACC):
         acc[j] = 0.0
-    v = speed_ref_mps[0]
+    v = inputs[0, I_VREF]
     integ = 0.0
     soc = soc_start
     v1 = 0.0
@@ -189,23 +215,23 @@ def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
         # ---- cell state at the start of the step (eq 13-17 inputs)
         i_s, w_s = find_interval(cell_soc, soc)
         ocv = interp1_col(cell_soc, cell_tab, i_s, w_s, 0)
-        r0 = interp1_col(cell_soc, cell_tab, i_s, w_s, 1)
-        r1 = interp1_col(cell_soc, cell_tab, i_s, w_s, 2)
+        r0 = interp1_col(cell_soc, cell_tab, i_s, w_s, 1) * inputs[k, I_RFAC]
+        r1 = interp1_col(cell_soc, cell_tab, i_s, w_s, 2) * inputs[k, I_RFAC]
         c1 = interp1_col(cell_soc, cell_tab, i_s, w_s, 3)
         src_v = ocv - v1
         row = out[k]
         for j in range(N_CHANNELS):
             row[j] = 0.0
-        row[C_VREF] = speed_ref_mps[k]
+        row[C_VREF] = inputs[k, I_VREF]
         row[C_V] = v
         row[C_SOC] = soc
-        row[C_GRADE] = grade_pct[k]
+        row[C_GRADE] = inputs[k, I_GRADE]
         if k == n - 1:
             row[C_VBAT] = pack_voltage_v(terminal_voltage_v(ocv, r0, 0.0, v1), p[P_NS])
             break
 
         # ---- driver (eq 6): aim at the schedule's next point
-        err = speed_ref_mps[k + 1] - v
+        err = inputs[k + 1, I_VREF] - v
         cmd, integ = pi_driver_step(err, integ, p[P_KP], p[P_KI], dt_s)
         d_a, d_b = split_pedal_commands(cmd)
 
@@ -231,7 +257,7 @@ def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
         eta_mi = 1.0
         if torque != 0.0:
             eta_mi = _map_efficiency(mm_t, mm_w, mm_eta, im_t, im_w, im_eta, torque, w_m)
-        p_aux = aux_dev_hv_w + aux_extra_w[k]
+        p_aux = aux_dev_hv_w + p[P_BASE_AUX] + inputs[k, I_AUX]
         p_max_c, p_min_c = cell_power_limits_w(src_v, r0, p[P_VMIN], p[P_VMAX])
         # Charge left in the cell bounds the current too, so SoC stays within 0..1.
         i_hi, i_lo = charge_limited_currents_a(soc, p[P_CAP], p[P_ETA_COUL], dt_s)
@@ -244,7 +270,7 @@ def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
         # mean speed is known.)
         if torque < 0.0:
             for _ in range(3):
-                p_el = electrical_power_w(torque * w_m, eta_mi)
+                p_el = _drive_power_w(torque * w_m, eta_mi, w_m, no_load, nl_w, nl_loss)
                 if p_el + p_aux >= p_min or p_el >= 0.0:
                     break
                 scale = min(max((p_min - p_aux) / p_el, 0.0), 1.0)
@@ -257,16 +283,16 @@ def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
                                              w_m)
 
         # ---- longitudinal dynamics (eq 23-26, 28): resistances at the present speed
-        angle = grade_angle_rad(grade_pct[k])
+        angle = grade_angle_rad(inputs[k, I_GRADE])
         f_grade = grade_resistance_n(mass, g, angle)
         if p[P_COAST] > 0.5:
-            f_road = coastdown_force_n(v, p[P_CD_A], p[P_CD_B], p[P_CD_C])
-            f_aero = p[P_CD_C] * v * v
-            f_roll = f_road - f_aero
+            # The C term is aerodynamic: it follows the air density (1 on a dynamometer).
+            f_aero = p[P_CD_C] * v * v * inputs[k, I_RHO] / p[P_CD_RHO]
+            f_roll = coastdown_force_n(v, p[P_CD_A], p[P_CD_B], 0.0)
         else:
             crr = rolling_resistance_coefficient(v, p[P_CRR0], p[P_CRR_VS])
             f_roll = rolling_resistance_n(crr, mass, g, angle)
-            f_aero = aerodynamic_drag_n(p[P_RHO], p[P_AREA], p[P_CD], v, p[P_WIND])
+            f_aero = aerodynamic_drag_n(inputs[k, I_RHO], p[P_AREA], p[P_CD], v, p[P_WIND])
 
         # ---- transmission (eq 21), acceleration and the new speed. The power drawn
         # over the step follows the mean speed; if that exceeds the battery's limit the
@@ -286,8 +312,10 @@ def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
                 accel = -v / dt_s
                 f_fric_eff = f_t - f_regen - f_aero - f_roll_eff - f_grade - delta_m * accel
             v_avg = 0.5 * (v + v_next)
-            p_mech = torque * motor_speed_radps(v_avg, gear, r)
-            p_el = electrical_power_w(p_mech, eta_mi) if torque != 0.0 else 0.0
+            w_avg = motor_speed_radps(v_avg, gear, r)
+            p_mech = torque * w_avg
+            p_el = (_drive_power_w(p_mech, eta_mi, w_avg, no_load, nl_w, nl_loss)
+                    if torque != 0.0 else 0.0)
             if (it < 3 and torque > 0.0 and p_el > 0.0
                     and p_el + p_aux > p_max * (1.0 + 1e-12)):
                 torque = torque * max(p_max - p_aux, 0.0) / p_el
@@ -364,3 +392,8 @@ def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
 def allocate(n_steps: int) -> tuple[np.ndarray, np.ndarray]:
     """Output arrays for :func:`run`."""
     return np.empty((n_steps, N_CHANNELS)), np.zeros(N_ACC)
+
+
+def allocate_inputs(n_steps: int) -> np.ndarray:
+    """The per-step input array for :func:`run` (speed, grade, aux, air density, R factor)."""
+    return np.zeros((n_steps, N_INPUTS))

@@ -60,6 +60,11 @@ class Result:
     aux_devices: list[str] = field(default_factory=list)
     aux_device_power_w: float = 0.0
     aux_power_w: float = 0.0
+    #: Modelled climate-control load per step [W] (None: climate model off).
+    hvac_power_w: np.ndarray | None = None
+    #: Conditions of the run: ``ambient_c`` (mean), ``cabin_setpoint_c``,
+    #: ``charger_efficiency``, ``dynamometer``, ``air_density_kgpm3`` (mean).
+    conditions: dict[str, Any] = field(default_factory=dict)
 
     def channel(self, name: str) -> np.ndarray:
         """One time series by its name in :data:`evsim.kernel.CHANNELS`."""
@@ -91,6 +96,24 @@ class Result:
         """Net energy out of the battery terminals (eq 2), discharge minus charge [W h]."""
         net, _, _ = battery_energy_wh(self.channel("battery_power_w"), self.dt_s)
         return net
+
+    @property
+    def hvac_energy_wh(self) -> float:
+        """Energy drawn by the modelled climate control [W h] (0 when it is off)."""
+        if self.hvac_power_w is None:
+            return 0.0
+        return float(np.sum(self.hvac_power_w[:-1]) * self.dt_s / J_PER_WH)
+
+    @property
+    def wall_energy_wh(self) -> float | None:
+        """AC energy from the wall to recharge what the battery gave [W h].
+
+        None if the vehicle has no charger data.
+        """
+        from .physics.charger import wall_energy_wh
+
+        eta = self.conditions.get("charger_efficiency")
+        return None if eta is None else wall_energy_wh(self.battery_energy_wh, eta)
 
     @property
     def breakdown_wh(self) -> dict[str, float]:
@@ -152,6 +175,12 @@ class Result:
             "aux_devices": list(self.aux_devices),
             "aux_device_power_w": self.aux_device_power_w,
             "aux_extra_power_w": self.aux_power_w,
+            "base_load_w": self.vehicle.auxiliaries.base_load_w,
+            "ambient_c": self.conditions.get("ambient_c"),
+            "cabin_setpoint_c": self.conditions.get("cabin_setpoint_c"),
+            "hvac_energy_wh": self.hvac_energy_wh,
+            "charger_efficiency": self.conditions.get("charger_efficiency"),
+            "wall_energy_wh": self.wall_energy_wh,
             "soc_start": float(soc[0]),
             "soc_end": float(soc[-1]),
             "max_speed_error_kmh": float(np.max(np.abs(err))),

@@ -10,8 +10,13 @@ import numpy as np
 from . import kernel
 from .cycles import Cycle, load_cycle
 from .errors import EvsimInputError
+from .physics.environment import air_density_kgpm3, barometric_pressure_pa
+from .physics.hvac import hvac_power_trace_w
 from .results import Result
 from .vehicle import Vehicle, load_vehicle
+
+AMBIENT_RANGE_C = (-60.0, 70.0)
+"""Ambient temperatures accepted [degC]."""
 
 AuxSpec = None | str | Sequence[str]
 
@@ -46,6 +51,32 @@ def resolve_aux(vehicle: Vehicle, cycle: Cycle, aux: AuxSpec) -> list[str]:
     return names
 
 
+def _check_ambient(value: float | None, field: str) -> None:
+    lo, hi = AMBIENT_RANGE_C
+    if value is not None and not (isinstance(value, (int, float)) and math.isfinite(value)
+                                  and lo <= value <= hi):
+        raise EvsimInputError(f"ambient temperature must be within {lo:g}..{hi:g} degC",
+                              field=field, value=value)
+
+
+def hvac_trace_w(vehicle: Vehicle, ambient_c: np.ndarray, dt_s: float,
+                 setpoint_c: float) -> tuple[np.ndarray, np.ndarray]:
+    """Modelled climate-control load [W] and cabin temperature [degC] per step
+    (:mod:`evsim.physics.hvac`)."""
+    h = vehicle.hvac
+    if h is None:
+        raise EvsimInputError("this vehicle has no climate-control model (an 'hvac' section)",
+                              source=vehicle.origin, field="hvac")
+    cabin0 = float(ambient_c[0]) if h.cabin_start_c is None else h.cabin_start_c
+    power = np.empty(ambient_c.size)
+    cabin = np.empty(ambient_c.size)
+    hvac_power_trace_w(np.ascontiguousarray(ambient_c, dtype=np.float64), float(setpoint_c),
+                       cabin0, float(dt_s), h.ua_w_per_k, h.heat_capacity_j_per_k, h.solar_w,
+                       h.occupant_w, h.control_time_constant_s, h.heater_max_w, h.heater_cop,
+                       h.cooler_max_w, h.cooler_cop, h.blower_w, power, cabin)
+    return power, cabin
+
+
 def simulate(
     vehicle: Vehicle | str,
     cycle: Cycle | str,
@@ -54,6 +85,9 @@ def simulate(
     aux: AuxSpec = None,
     soc_start: float | None = None,
     aux_power_w: float = 0.0,
+    ambient_c: float | None = None,
+    cabin_setpoint_c: float | None = None,
+    hvac: str = "auto",
 ) -> Result:
     """Simulate a vehicle on a drive cycle with the forward model of the paper.
 
@@ -70,7 +104,19 @@ def simulate(
     soc_start : float, optional
         Initial state of charge, 0..1; the vehicle's ``battery.soc_start`` if None.
     aux_power_w : float, default 0
-        A further constant electrical load drawn directly from the HV battery [W].
+        A further constant electrical load drawn directly from the HV battery [W]
+        (added to the cycle's own ``aux_power_w`` trace, if it has one).
+    ambient_c : float, optional
+        Ambient temperature [degC] when the cycle has no ``ambient_c`` trace. With
+        an ambient temperature (here or in the cycle), the air density follows it
+        (off a dynamometer) and the cell resistance follows it. Without one, the
+        vehicle's ``environment`` values hold.
+    cabin_setpoint_c : float, optional
+        Cabin set point [degC]: switches the climate-control model on (default: the
+        vehicle's ``hvac.setpoint_c``, normally None = off).
+    hvac : {"auto", "off"}
+        ``"off"``: no modelled climate control whatever the set point, for when the
+        measured heating and cooling power is given as ``aux_power_w``.
 
     Returns
     -------
@@ -92,16 +138,60 @@ def simulate(
     if not (math.isfinite(aux_power_w) and aux_power_w >= 0.0):
         raise EvsimInputError("auxiliary power must be a finite number >= 0",
                               field="aux_power_w", value=aux_power_w)
+    _check_ambient(ambient_c, "ambient_c")
+    if hvac not in ("auto", "off"):
+        raise EvsimInputError("expected 'auto' or 'off'", field="hvac", value=hvac)
+    setpoint = cabin_setpoint_c if cabin_setpoint_c is not None else (
+        v.hvac.setpoint_c if v.hvac is not None else None)
+    if cabin_setpoint_c is not None and not (
+            isinstance(cabin_setpoint_c, (int, float)) and 5.0 <= cabin_setpoint_c <= 35.0):
+        raise EvsimInputError("cabin set point must be within 5..35 degC",
+                              field="cabin_setpoint_c", value=cabin_setpoint_c)
+    if hvac == "off":
+        setpoint = None
     devices = resolve_aux(v, c, aux)
     device_w = v.aux_devices_power_w(devices)
     cv = v.compile()
     t, vref, grade = c.resample(dt_s)
-    aux_extra = np.full(t.size, float(aux_power_w))
+    inputs = kernel.allocate_inputs(t.size)
+    inputs[:, kernel.I_VREF] = vref
+    inputs[:, kernel.I_GRADE] = grade
+    inputs[:, kernel.I_AUX] = float(aux_power_w) + c.resample_series(dt_s, c.aux_power_w, 0.0)
+
+    # Ambient: the cycle's trace, else the argument, else the vehicle's default.
+    ambient_given = c.ambient_c is not None or ambient_c is not None
+    amb = c.resample_series(dt_s, c.ambient_c, v.environment.ambient_c
+                            if ambient_c is None else ambient_c)
+    rl = v.road_load
+    coast = rl.model == "coastdown" and rl.coastdown is not None
+    if ambient_given and not c.dynamometer:
+        p_amb = barometric_pressure_pa(v.environment.altitude_m)
+        inputs[:, kernel.I_RHO] = air_density_kgpm3(amb, p_amb)
+    else:  # the vehicle's own air density; a dynamometer applies its road load as set
+        inputs[:, kernel.I_RHO] = (rl.coastdown.reference_air_density_kgpm3 if coast
+                                   else v.environment.air_density_kgpm3)
+    # The cell takes the ambient temperature (no thermal model of the pack).
+    inputs[:, kernel.I_RFAC] = (cv.resistance_factor_at(amb) if ambient_given
+                                else cv.resistance_factor_at(v.battery.reference_temperature_c))
+    hvac_w = None
+    if setpoint is not None:
+        hvac_w, _ = hvac_trace_w(v, amb, dt_s, setpoint)
+        inputs[:, kernel.I_AUX] += hvac_w
     out, acc = kernel.allocate(t.size)
     mm, im = cv.motor_map, cv.inverter_map
     kernel.run(cv.params, mm.torque_nm, mm.speed_radps, mm.efficiency, im.torque_nm,
-               im.speed_radps, im.efficiency, cv.cell_soc, cv.cell_table, vref, grade,
-               aux_extra, device_w, float(dt_s), float(soc0), out, acc)
+               im.speed_radps, im.efficiency, cv.no_load_speed_radps, cv.no_load_loss_w,
+               cv.cell_soc, cv.cell_table, inputs, device_w, float(dt_s), float(soc0), out, acc)
+    amb_mean = float(np.mean(amb))
+    conditions = {
+        "ambient_c": amb_mean if ambient_given else None,
+        "cabin_setpoint_c": setpoint,
+        "dynamometer": bool(c.dynamometer),
+        "air_density_kgpm3": float(np.mean(inputs[:, kernel.I_RHO])),
+        "charger_efficiency": (v.charger.efficiency(amb_mean) if v.charger is not None
+                               else None),
+    }
     return Result(vehicle=v, cycle=c, dt_s=float(dt_s), time_s=t, data=out, acc=acc,
                   aux_devices=devices, aux_device_power_w=device_w,
-                  aux_power_w=float(aux_power_w))
+                  aux_power_w=float(aux_power_w), hvac_power_w=hvac_w,
+                  conditions=conditions)

@@ -51,6 +51,11 @@ class Coastdown(_Section):
     a_lbf: NonNegative
     b_lbf_per_mph: Annotated[float, Field(ge=-5.0, le=10.0)]
     c_lbf_per_mph2: NonNegative
+    #: The car coasted with its drive connected, so the road load holds the drive's
+    #: no-load loss; the simulator then adds only the loss above it.
+    includes_drive_no_load_loss: bool = True
+    #: Air density the C term was corrected to (SAE J1263 standard conditions).
+    reference_air_density_kgpm3: Annotated[float, Field(gt=0.3, le=2.0)] = 1.167
 
 
 class RoadLoad(_Section):
@@ -74,6 +79,10 @@ class Environment(_Section):
     air_density_kgpm3: Annotated[float, Field(gt=0.3, le=2.0)] = 1.2
     gravity_mps2: Annotated[float, Field(gt=9.7, lt=9.9)] = 9.81
     wind_speed_mps: Annotated[float, Field(ge=-60.0, le=60.0)] = 0.0
+    #: Ambient temperature when a run gives none (HVAC, battery, charger) [degC].
+    ambient_c: Annotated[float, Field(ge=-60.0, le=70.0)] = 20.0
+    #: Altitude for the air density when an ambient temperature is given [m].
+    altitude_m: Annotated[float, Field(ge=-500.0, le=6000.0)] = 0.0
 
 
 class Transmission(_Section):
@@ -91,6 +100,9 @@ class Motor(_Section):
     max_speed_rpm: Positive
     efficiency_map: str
     inverter_efficiency_map: str
+    #: Drive loss at zero torque against speed (``speed_rpm, loss_w``); needed when a
+    #: coast-down road load already holds it.
+    no_load_loss_table: str | None = None
 
 
 class Regen(_Section):
@@ -128,6 +140,11 @@ class Battery(_Section):
     coulombic_efficiency: Fraction = 0.95
     soc_start: Annotated[float, Field(ge=0.0, le=1.0)] = 0.9
     soc_min: Annotated[float, Field(ge=0.0, lt=1.0)] = 0.0
+    #: Cell resistance against temperature (``soc, temperature_c, r_dch_ohm, ...``);
+    #: None keeps the cell table's resistance at every temperature.
+    resistance_temperature_table: str | None = None
+    #: Temperature at which the cell table holds [degC].
+    reference_temperature_c: Annotated[float, Field(ge=-40.0, le=80.0)] = 25.0
 
     @model_validator(mode="after")
     def _window(self) -> Battery:
@@ -141,6 +158,9 @@ class Auxiliaries(_Section):
 
     dcdc_efficiency: Fraction = 0.9
     lv_battery_efficiency: Fraction = 0.8
+    #: Always-on load drawn from the HV battery (control units, pumps, through
+    #: the DC/DC converter) [W]; the paper's case 1 has none.
+    base_load_w: Annotated[float, Field(ge=0.0, le=20_000.0)] = 0.0
     devices_w: dict[str, NonNegative] = {}
     case2: dict[str, list[str]] = {}
 
@@ -151,6 +171,49 @@ class Auxiliaries(_Section):
                 if name not in self.devices_w:
                     raise ValueError(f"auxiliaries.case2.{test} names unknown device '{name}'")
         return self
+
+
+class Hvac(_Section):
+    """Cabin climate control model (:mod:`evsim.physics.hvac`, eq H1-H3)."""
+
+    #: Cabin set point [degC]; None = climate control off unless a run sets one.
+    setpoint_c: Annotated[float, Field(ge=5.0, le=35.0)] | None = None
+    ua_w_per_k: Annotated[float, Field(gt=0.0, le=1000.0)]
+    heat_capacity_j_per_k: Annotated[float, Field(gt=0.0, le=1e7)]
+    control_time_constant_s: Annotated[float, Field(gt=0.0, le=1e5)] = 300.0
+    solar_w: Annotated[float, Field(ge=0.0, le=5000.0)] = 0.0
+    occupant_w: Annotated[float, Field(ge=0.0, le=2000.0)] = 0.0
+    heater_max_w: Annotated[float, Field(ge=0.0, le=20_000.0)]
+    heater_cop: Annotated[float, Field(gt=0.0, le=6.0)] = 1.0
+    cooler_max_w: Annotated[float, Field(ge=0.0, le=20_000.0)]
+    cooler_cop: Annotated[float, Field(gt=0.0, le=6.0)]
+    blower_w: Annotated[float, Field(ge=0.0, le=2000.0)] = 0.0
+    #: Cabin temperature at the start [degC]; None = the ambient (a soaked car).
+    cabin_start_c: Annotated[float, Field(ge=-60.0, le=80.0)] | None = None
+
+
+class Charger(_Section):
+    """On-board charger: DC battery energy over AC wall energy against ambient."""
+
+    #: ``[[ambient_c, efficiency], ...]``, ambient strictly increasing.
+    efficiency_by_ambient_c: list[tuple[Annotated[float, Field(ge=-60.0, le=70.0)], Fraction]]
+
+    @model_validator(mode="after")
+    def _sorted(self) -> Charger:
+        temps = [t for t, _ in self.efficiency_by_ambient_c]
+        if not temps:
+            raise ValueError("charger.efficiency_by_ambient_c needs at least one point")
+        if any(b <= a for a, b in zip(temps, temps[1:], strict=False)):
+            raise ValueError("charger.efficiency_by_ambient_c: ambient must strictly increase")
+        return self
+
+    def efficiency(self, ambient_c: float) -> float:
+        """Battery-to-wall efficiency at an ambient temperature [-]."""
+        from .physics.charger import charger_efficiency
+
+        t = np.array([a for a, _ in self.efficiency_by_ambient_c])
+        e = np.array([b for _, b in self.efficiency_by_ambient_c])
+        return float(charger_efficiency(ambient_c, t, e))
 
 
 class Vehicle(_Section):
@@ -168,6 +231,8 @@ class Vehicle(_Section):
     driver: Driver = Driver()
     battery: Battery
     auxiliaries: Auxiliaries = Auxiliaries()
+    hvac: Hvac | None = None
+    charger: Charger | None = None
     sources: dict[str, str] = {}
 
     _base_dir: Path = PrivateAttr(default=Path("."))
@@ -332,6 +397,9 @@ def _relative_dump(base: Vehicle) -> dict:
     d["motor"]["efficiency_map"] = str(base.resolve(base.motor.efficiency_map))
     d["motor"]["inverter_efficiency_map"] = str(base.resolve(base.motor.inverter_efficiency_map))
     d["battery"]["cell_table"] = str(base.resolve(base.battery.cell_table))
+    for sec, key in (("motor", "no_load_loss_table"), ("battery", "resistance_temperature_table")):
+        if d[sec].get(key):
+            d[sec][key] = str(base.resolve(d[sec][key]))
     return d
 
 
@@ -367,6 +435,19 @@ class CompiledVehicle:
     inverter_map: EfficiencyMap
     cell_soc: np.ndarray
     cell_table: np.ndarray  # columns: ocv_v, r0_ohm, r1_ohm, c1_f
+    no_load_speed_radps: np.ndarray  # drive no-load loss table: speed grid [rad/s]
+    no_load_loss_w: np.ndarray  # and loss [W] (zeros when the vehicle has none)
+    resistance_temperature_c: np.ndarray  # R(T) factor table: temperatures [degC]
+    resistance_factor: np.ndarray  # and R(T)/R(T_ref) [-] (ones when none)
+
+    def resistance_factor_at(self, temperature_c: np.ndarray | float) -> np.ndarray:
+        """Cell resistance multiplier at a temperature (piecewise Arrhenius)."""
+        from .physics.battery import resistance_temperature_factor
+
+        if self.resistance_temperature_c.size < 2:
+            return np.ones_like(np.asarray(temperature_c, dtype=np.float64))
+        return resistance_temperature_factor(temperature_c, self.resistance_temperature_c,
+                                             self.resistance_factor)
 
 
 def read_efficiency_map(path: Path) -> EfficiencyMap:
@@ -449,7 +530,10 @@ P_VMAX = 31
 P_ETA_COUL = 32
 P_ETA_DCDC = 33
 P_ETA_12V = 34
-N_PARAMS = 35
+P_NOLOAD = 35  # 1.0 = the road load holds the drive's no-load loss
+P_BASE_AUX = 36
+P_CD_RHO = 37  # air density the coast-down C term holds
+N_PARAMS = 38
 
 
 def _compile(v: Vehicle) -> CompiledVehicle:
@@ -472,6 +556,7 @@ def _compile(v: Vehicle) -> CompiledVehicle:
         a, bb, c = coastdown_si_from_lbf(rl.coastdown.a_lbf, rl.coastdown.b_lbf_per_mph,
                                          rl.coastdown.c_lbf_per_mph2)
         p[P_CD_A], p[P_CD_B], p[P_CD_C] = a, bb, c
+        p[P_CD_RHO] = rl.coastdown.reference_air_density_kgpm3
     p[P_RWHEEL] = b.wheel_radius_m
     p[P_PHI] = b.adhesion_coefficient
     p[P_GEAR] = v.transmission.gear_ratio
@@ -495,10 +580,74 @@ def _compile(v: Vehicle) -> CompiledVehicle:
     p[P_ETA_COUL] = v.battery.coulombic_efficiency
     p[P_ETA_DCDC] = v.auxiliaries.dcdc_efficiency
     p[P_ETA_12V] = v.auxiliaries.lv_battery_efficiency
+    p[P_BASE_AUX] = v.auxiliaries.base_load_w
     mm = _cached(read_efficiency_map, v.resolve(v.motor.efficiency_map))
     im = _cached(read_efficiency_map, v.resolve(v.motor.inverter_efficiency_map))
     soc, table = _cached(read_cell_table, v.resolve(v.battery.cell_table))
-    return CompiledVehicle(p, mm, im, soc, table)
+    nl_w, nl_loss = np.array([0.0, 1.0]), np.zeros(2)
+    if v.motor.no_load_loss_table:
+        nl_w, nl_loss = _cached(read_no_load_loss, v.resolve(v.motor.no_load_loss_table))
+    if rl.model == "coastdown" and rl.coastdown is not None:
+        if rl.coastdown.includes_drive_no_load_loss:
+            if not v.motor.no_load_loss_table:
+                raise EvsimInputError("road_load.coastdown.includes_drive_no_load_loss needs "
+                                      "motor.no_load_loss_table", source=v.origin,
+                                      field="motor.no_load_loss_table")
+            p[P_NOLOAD] = 1.0
+    rt_c, rt_f = np.zeros(1), np.ones(1)
+    if v.battery.resistance_temperature_table:
+        rt_c, rt_f = _cached(read_resistance_temperature,
+                             v.resolve(v.battery.resistance_temperature_table))
+        rt_f = rt_f / float(np.interp(v.battery.reference_temperature_c, rt_c, rt_f))
+    return CompiledVehicle(p, mm, im, soc, table, nl_w, nl_loss, rt_c, rt_f)
+
+
+def read_no_load_loss(path: Path) -> tuple[np.ndarray, np.ndarray]:
+    """Read a drive no-load loss table (``speed_rpm, loss_w``); speed returned in rad/s."""
+    src = str(path)
+    try:
+        df = pd.read_csv(path)
+    except (OSError, ValueError, pd.errors.ParserError) as exc:
+        raise EvsimInputError(f"cannot read no-load loss table: {exc}", source=src) from None
+    for c in ("speed_rpm", "loss_w"):
+        if c not in df.columns:
+            raise EvsimInputError("missing column", source=src, field=c)
+        vals = pd.to_numeric(df[c], errors="coerce").to_numpy(dtype=np.float64)
+        bad = ~np.isfinite(vals) | (vals < 0.0)
+        if bad.any():
+            raise EvsimInputError("must be a finite number >= 0", source=src, field=c,
+                                  value=df[c].iloc[int(np.argmax(bad))])
+    rpm = check_grid(df["speed_rpm"].to_numpy(dtype=np.float64), source=src, field="speed_rpm")
+    return rpm * math.pi / 30.0, df["loss_w"].to_numpy(dtype=np.float64)
+
+
+def read_resistance_temperature(path: Path) -> tuple[np.ndarray, np.ndarray]:
+    """Read a cell resistance-vs-temperature table; return temperatures and mean resistance.
+
+    The table has columns ``soc, temperature_c, r_dch_ohm`` (long format). The
+    discharge resistance is averaged over SoC 10..90 % at each temperature, the
+    range a car's BMS uses; the kernel scales its SoC-dependent R0 and R1 by the
+    ratio of these means.
+    """
+    src = str(path)
+    try:
+        df = pd.read_csv(path)
+    except (OSError, ValueError, pd.errors.ParserError) as exc:
+        raise EvsimInputError(f"cannot read resistance table: {exc}", source=src) from None
+    for c in ("soc", "temperature_c", "r_dch_ohm"):
+        if c not in df.columns:
+            raise EvsimInputError("missing column", source=src, field=c)
+        vals = pd.to_numeric(df[c], errors="coerce").to_numpy(dtype=np.float64)
+        if not np.all(np.isfinite(vals)):
+            raise EvsimInputError("non-numeric value", source=src, field=c)
+    if (df["r_dch_ohm"] <= 0).any():
+        raise EvsimInputError("resistance must be > 0", source=src, field="r_dch_ohm")
+    mid = df[(df["soc"] >= 0.1 - 1e-9) & (df["soc"] <= 0.9 + 1e-9)]
+    mean = mid.groupby("temperature_c")["r_dch_ohm"].mean().sort_index()
+    if mean.size < 2:
+        raise EvsimInputError("need at least two temperatures", source=src,
+                              field="temperature_c")
+    return mean.index.to_numpy(dtype=np.float64), mean.to_numpy(dtype=np.float64)
 
 
 _TABLE_CACHE: dict[tuple, Any] = {}

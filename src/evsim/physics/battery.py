@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 
@@ -170,3 +171,42 @@ def soc_step(soc: float, effective_current_a: float, capacity_ah: float, dt_s: f
         SoC at the end of the step [-].
     """
     return soc - effective_current_a * dt_s / (3600.0 * capacity_ah)
+
+
+def resistance_temperature_factor(temperature_c: np.ndarray | float,
+                                  table_temperature_c: np.ndarray,
+                                  table_factor: np.ndarray) -> np.ndarray:
+    """Cell resistance at a temperature relative to the reference table (not in the paper).
+
+    Between the measured temperatures the logarithm of the resistance is
+    interpolated linearly in ``1/T`` (piecewise Arrhenius, ``R ~ exp(E_a/(R_gas T))``);
+    beyond them the nearest segment's activation energy carries on, so that a
+    cold cell keeps growing in resistance at the rate measured between the two
+    coldest points.
+
+    Parameters
+    ----------
+    temperature_c : float or numpy.ndarray
+        Cell temperature [degC].
+    table_temperature_c : numpy.ndarray
+        Measured temperatures, strictly increasing [degC] (at least two).
+    table_factor : numpy.ndarray
+        Resistance at each table temperature over the resistance the cell table
+        holds (its reference temperature) [-].
+
+    Returns
+    -------
+    numpy.ndarray
+        Multiplier for R0 and R1 [-].
+    """
+    inv_t = 1.0 / (np.asarray(temperature_c, dtype=np.float64) + 273.15)
+    inv_tab = 1.0 / (np.asarray(table_temperature_c, dtype=np.float64) + 273.15)
+    ln_f = np.log(np.asarray(table_factor, dtype=np.float64))
+    # 1/T falls as T rises: reverse so that np.interp sees an increasing grid.
+    x, y = inv_tab[::-1], ln_f[::-1]
+    out = np.interp(inv_t, x, y)
+    lo = inv_t < x[0]
+    hi = inv_t > x[-1]
+    out = np.where(lo, y[0] + (inv_t - x[0]) * (y[1] - y[0]) / (x[1] - x[0]), out)
+    out = np.where(hi, y[-1] + (inv_t - x[-1]) * (y[-1] - y[-2]) / (x[-1] - x[-2]), out)
+    return np.exp(out)

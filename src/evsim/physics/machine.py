@@ -93,3 +93,36 @@ def electrical_power_w(mechanical_power_w: float, efficiency: float) -> float:
     if mechanical_power_w >= 0.0:
         return mechanical_power_w / efficiency
     return mechanical_power_w * efficiency
+
+
+@njit(cache=True)
+def load_dependent_electrical_power_w(mechanical_power_w: float, efficiency: float,
+                                      no_load_loss_w: float) -> float:
+    """DC power of the drive when its no-load loss is already in the road load.
+
+    A coast-down test is run with the drive connected: the machine turns with the
+    wheels at zero torque, so the measured road load ``A + B v + C v^2`` already
+    holds the drive's no-load (zero-torque) loss. Counting the full map loss on
+    top would count it twice. Only the loss above the no-load loss is added:
+
+    ``P_el = P_mech + max(L(T, n) - L_0(n), 0)``, with ``L(T, n) = P_el,map - P_mech``
+    the map loss at the operating point (:func:`electrical_power_w`) and ``L_0(n)``
+    the map loss at zero torque and the same speed. Not part of the paper, whose
+    road load (eq 24-28) holds no drive losses.
+
+    Parameters
+    ----------
+    mechanical_power_w : float
+        Shaft power, positive when motoring [W].
+    efficiency : float
+        Combined machine x inverter efficiency at the operating point [-].
+    no_load_loss_w : float
+        Drive loss at zero torque at the same speed [W].
+
+    Returns
+    -------
+    float
+        Electrical power at the inverter's DC side, positive when drawn [W].
+    """
+    map_loss = electrical_power_w(mechanical_power_w, efficiency) - mechanical_power_w
+    return mechanical_power_w + max(map_loss - no_load_loss_w, 0.0)

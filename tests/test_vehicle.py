@@ -91,7 +91,7 @@ def test_every_parameter_has_a_source(name):
 
 def test_bev_inherits_rex_sources_through_extends(rex, bev):
     # Sections the BEV file does not touch keep the REx's sources verbatim.
-    for key in ("transmission.gear_ratio", "motor.max_torque_nm", "battery.cells_series",
+    for key in ("transmission.efficiency", "motor.max_torque_nm", "battery.cells_series",
                 "auxiliaries.devices_w", "regen.max_power_at_wheels_w", "driver"):
         assert bev.sources[key] == rex.sources[key]
     # Those it overrides carry the BEV's own source.
@@ -115,19 +115,22 @@ def test_bev_uses_epa_test_car_list_values(bev):
 
 
 def test_bev_rotating_inertia_matches_its_source(bev):
-    # The source: delta = 1 + J/(M r^2), J = 12.5 kg m^2, M = 1417.5 kg, r = 0.3638 m
-    # = 1 + 12.5 / 187.61 = 1.0666; the file keeps three decimals (+-0.0005).
+    # The source: delta = 1 + J/(M r^2), J = 12.5 kg m^2, M = 1417.5 kg, r = 0.3498 m
+    # = 1 + 12.5 / 173.44 = 1.0721; the file keeps three decimals (+-0.0005).
     assert bev.body.rotating_inertia_factor == pytest.approx(
-        1.0 + 12.5 / (1417.5 * 0.3638**2), abs=5e-4)
+        1.0 + 12.5 / (1417.5 * 0.3498**2), abs=5e-4)
+    # ... with the tyre radius of its own source: 155/70 R19, (19*25.4 + 2*0.7*155)/2 mm.
+    assert bev.body.wheel_radius_m == pytest.approx((19 * 25.4 + 2 * 0.70 * 155) / 2000,
+                                                    abs=5e-5)
 
 
 def test_bev_extends_rex(rex, bev):
     # Sections the BEV file leaves out are the REx's, whole.
-    for section in ("transmission", "regen", "driver", "environment", "auxiliaries"):
+    for section in ("regen", "driver", "environment", "hvac", "charger"):
         assert getattr(bev, section) == getattr(rex, section)
     # Keys left out of a section it does set merge in from the base (deep merge).
     assert bev.body.drag_coefficient == rex.body.drag_coefficient
-    assert bev.body.wheel_radius_m == rex.body.wheel_radius_m
+    assert bev.body.frontal_area_m2 == rex.body.frontal_area_m2
     assert bev.battery.cells_series == rex.battery.cells_series
     # Component files resolve to the same tables as the REx's.
     assert bev.resolve(bev.motor.efficiency_map) == rex.resolve(rex.motor.efficiency_map)

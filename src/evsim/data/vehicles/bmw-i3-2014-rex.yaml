@@ -27,6 +27,8 @@ environment:
   air_density_kgpm3: 1.2
   gravity_mps2: 9.81
   wind_speed_mps: 0.0
+  ambient_c: 20.0
+  altitude_m: 0.0
 
 transmission:
   gear_ratio: 9.7
@@ -38,6 +40,7 @@ motor:
   max_speed_rpm: 11400.0
   efficiency_map: ../components/i3_motor_efficiency.csv
   inverter_efficiency_map: ../components/i3_inverter_efficiency.csv
+  no_load_loss_table: ../components/i3_drive_no_load_loss.csv
 
 regen:
   max_power_at_wheels_w: 55000.0
@@ -60,10 +63,13 @@ battery:
   coulombic_efficiency: 0.95
   soc_start: 0.9
   soc_min: 0.06
+  resistance_temperature_table: ../components/i3_60ah_cell_resistance_vs_temperature.csv
+  reference_temperature_c: 25.0
 
 auxiliaries:
   dcdc_efficiency: 0.90
   lv_battery_efficiency: 0.80
+  base_load_w: 0.0
   devices_w:
     air_conditioner: 500.0
     audio: 35.0
@@ -91,6 +97,31 @@ auxiliaries:
     # Any other cycle: the US day-time set.
     default: [head_tail_lamps, driving_control, energy_management]
 
+# Beyond the paper: cabin climate control (evsim.physics.hvac) and the charger.
+# The paper's own runs use neither (climate off, battery energy only).
+hvac:
+  setpoint_c: null
+  ua_w_per_k: 90.0
+  heat_capacity_j_per_k: 60000.0
+  control_time_constant_s: 300.0
+  solar_w: 0.0
+  occupant_w: 100.0
+  heater_max_w: 5500.0
+  heater_cop: 1.0
+  cooler_max_w: 4000.0
+  cooler_cop: 2.0
+  blower_w: 150.0
+  cabin_start_c: null
+
+charger:
+  # [ambient degC, DC battery energy / AC wall energy]
+  efficiency_by_ambient_c:
+    - [-17.0, 0.8260]
+    - [-4.0, 0.8591]
+    - [4.0, 0.8692]
+    - [22.0, 0.8818]
+    - [35.0, 0.8745]
+
 sources:
   body.mass_kg: "paper Table 1, curb weight (EU)"
   body.test_mass_kg.nedc: "paper Table 1, curb weight (EU); the paper does not state the NEDC test mass"
@@ -104,6 +135,8 @@ sources:
   environment.air_density_kgpm3: "dry air at 20 degC and 101.325 kPa (ideal gas, 287.05 J/(kg K)): 1.204 kg/m3; the paper gives no value"
   environment.gravity_mps2: "standard gravity 9.80665 m/s2, rounded"
   environment.wind_speed_mps: "dynamometer tests have no wind (paper section 3.1)"
+  environment.ambient_c: "evsim choice: 20 degC, the temperature of the dry-air density above; used only for HVAC, cell resistance and charger when a run gives no ambient"
+  environment.altitude_m: "evsim choice: sea level unless a run says otherwise"
   transmission.gear_ratio: "paper Table 1"
   transmission.efficiency: "paper section 2.2.6 (eta_G = 0.97)"
   motor.max_torque_nm: "paper Table 1"
@@ -111,6 +144,7 @@ sources:
   motor.max_speed_rpm: "paper Table 1 (0-11 400 rpm)"
   motor.efficiency_map: "data/components/DATA.md: built from the SUMO MMPEVEM BMW i3 loss map (Koch et al. 2021), scaled to the paper's Figure 2 peak"
   motor.inverter_efficiency_map: "data/components/DATA.md: as the motor map, inverter share of the loss"
+  motor.no_load_loss_table: "data/components/DATA.md: zero-torque row of the same SUMO MMPEVEM loss map with the same scaling; used only with a coast-down road load"
   regen.max_power_at_wheels_w: "paper section 2.2.2 (55 kW at the wheels)"
   regen.speed_off_kmh: "paper section 2.2.2, Figure 6 (u1 = 10 km/h)"
   regen.speed_full_kmh: "paper section 2.2.2, Figure 6 (u2 = 20 km/h)"
@@ -126,7 +160,23 @@ sources:
   battery.coulombic_efficiency: "paper section 2.2.5 (Li-ion charge/discharge efficiency 95 %)"
   battery.soc_start: "evsim choice: below the 95 % regeneration cut-off, as a car whose BMS keeps a top buffer; the paper does not state it"
   battery.soc_min: "paper section 2.1 (the range extender starts below 6 % SoC)"
+  battery.resistance_temperature_table: "data/components/DATA.md: Samsung SDI 94 Ah cell DC resistance at 5/15/25/35 degC (SimSES, TU Munich), scaled by 94/60"
+  battery.reference_temperature_c: "the cell table is built at 25 degC (data/components/DATA.md)"
   auxiliaries.dcdc_efficiency: "paper section 2.2.3 (90 %)"
   auxiliaries.lv_battery_efficiency: "paper section 2.2.5 (lead acid 80 %)"
+  auxiliaries.base_load_w: "paper case 1: no auxiliary load beyond the devices switched on"
+  hvac.setpoint_c: "evsim choice: climate control off unless a run gives a set point"
+  hvac.ua_w_per_k: "evsim estimate for a compact cabin: conduction ~40 W/K (glazing ~3 m2 x 5 W/(m2 K), body ~9 m2 x 2.5 W/(m2 K)) plus fresh air 0.05 kg/s x 1006 J/(kg K) = 50 W/K; docs/model.md"
+  hvac.heat_capacity_j_per_k: "evsim estimate: cabin air ~3.5 kJ/K plus ~50 kg of seats and trim at ~1.1 kJ/(kg K) that warm with the air in the first half hour; docs/model.md"
+  hvac.control_time_constant_s: "evsim choice: automatic climate control pulls the cabin to the set point in a few minutes, the heater at full power meanwhile"
+  hvac.solar_w: "evsim choice: no solar load (dynamometer cell without lamps; a user sets it for sunny road trips)"
+  hvac.occupant_w: "ASHRAE Handbook Fundamentals, sensible heat of one seated adult ~70-100 W"
+  hvac.heater_max_w: "BMW i3 (I01) high-voltage electric heater, 5.5 kW; the TUM i3 logs show heating power up to about 5.8 kW"
+  hvac.heater_cop: "resistive (PTC) heater: all electrical power becomes heat; the 2014 i3 without the heat-pump option"
+  hvac.cooler_max_w: "evsim estimate: 4 kW cooling capacity, typical of a compact car's electric A/C compressor"
+  hvac.cooler_cop: "evsim estimate: COP ~2 for an R134a vehicle A/C at 25-35 degC ambient"
+  hvac.blower_w: "evsim estimate: cabin blower at an automatic low level, ~150 W drawn through the DC/DC converter"
+  hvac.cabin_start_c: "evsim choice: a soaked car starts with the cabin at ambient"
+  charger.efficiency_by_ambient_c: "Argonne D3 BMW i3 (2014) recharges after the day's tests: DC energy used / AC wall energy = 18564/21053 at 22 degC, 18834/21538 at 35, 18025/20737 at 4, 17635/20527 at -4, 16626/20128 at -17 degC"
   auxiliaries.devices_w: "paper Table 3"
   auxiliaries.case2: "paper section 3.1 (devices active in each test)"

@@ -9,6 +9,7 @@ vehicle file, relative to it.
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -203,7 +204,7 @@ class Charger(_Section):
         temps = [t for t, _ in self.efficiency_by_ambient_c]
         if not temps:
             raise ValueError("charger.efficiency_by_ambient_c needs at least one point")
-        if any(b <= a for a, b in zip(temps, temps[1:], strict=False)):
+        if any(b <= a for a, b in itertools.pairwise(temps)):
             raise ValueError("charger.efficiency_by_ambient_c: ambient must strictly increase")
         return self
 
@@ -587,13 +588,13 @@ def _compile(v: Vehicle) -> CompiledVehicle:
     nl_w, nl_loss = np.array([0.0, 1.0]), np.zeros(2)
     if v.motor.no_load_loss_table:
         nl_w, nl_loss = _cached(read_no_load_loss, v.resolve(v.motor.no_load_loss_table))
-    if rl.model == "coastdown" and rl.coastdown is not None:
-        if rl.coastdown.includes_drive_no_load_loss:
-            if not v.motor.no_load_loss_table:
-                raise EvsimInputError("road_load.coastdown.includes_drive_no_load_loss needs "
-                                      "motor.no_load_loss_table", source=v.origin,
-                                      field="motor.no_load_loss_table")
-            p[P_NOLOAD] = 1.0
+    if (rl.model == "coastdown" and rl.coastdown is not None
+            and rl.coastdown.includes_drive_no_load_loss):
+        if not v.motor.no_load_loss_table:
+            raise EvsimInputError("road_load.coastdown.includes_drive_no_load_loss needs "
+                                  "motor.no_load_loss_table", source=v.origin,
+                                  field="motor.no_load_loss_table")
+        p[P_NOLOAD] = 1.0
     rt_c, rt_f = np.zeros(1), np.ones(1)
     if v.battery.resistance_temperature_table:
         rt_c, rt_f = _cached(read_resistance_temperature,

@@ -1,0 +1,305 @@
+"""Helpers shared by the measured-data readers (not public API).
+
+Reading a file: :func:`read_bytes` (gzip transparently), :func:`decode_text` (UTF-8, else
+latin-1), :func:`read_table` (one header line, then delimited rows, columns addressed by a
+normalised header name). Checking a column: :func:`required_column`, :func:`optional_column`,
+:func:`check_time`. Every problem is raised as :class:`~evsim.errors.EvsimInputError` naming
+the file, the field, the value and, where there is one, the row. Rows are counted as the
+file's lines, the header being row 1 (as :func:`evsim.cycles.read_cycle_csv` counts them).
+"""
+
+from __future__ import annotations
+
+import csv
+import gzip
+import io
+import re
+import zlib
+from collections.abc import Iterable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from ..errors import EvsimInputError
+
+GZIP_MAGIC = b"\x1f\x8b"
+
+#: Measured speeds down to minus this are logger noise at standstill and read as 0 [m/s]
+#: (0.36 km/h, 0.22 mph); anything more negative is an error.
+SPEED_NOISE_MPS = 0.1
+
+
+class MeasuredDataWarning(UserWarning):
+    """A measured file was read, but part of it looks implausible.
+
+    The details (which column, which interval, what was done) are also in the trip's
+    ``meta["warnings"]``.
+    """
+
+
+def trip_name(path: str | Path) -> str:
+    """The file's name without ``.gz`` and without its extension."""
+    name = Path(path).name
+    if name.lower().endswith(".gz"):
+        name = name[:-3]
+    return Path(name).stem
+
+
+def read_bytes(path: str | Path) -> bytes:
+    """The file's bytes, gunzipped when it ends in ``.gz`` or starts with the gzip magic."""
+    src = str(path)
+    p = Path(path)
+    try:
+        raw = p.read_bytes()
+    except FileNotFoundError:
+        raise EvsimInputError("no such file", source=src) from None
+    except OSError as exc:
+        raise EvsimInputError(f"cannot read the file: {exc.strerror or exc}", source=src) from None
+    if p.name.lower().endswith(".gz") or raw[:2] == GZIP_MAGIC:
+        try:
+            raw = gzip.decompress(raw)
+        except (OSError, EOFError, zlib.error) as exc:
+            raise EvsimInputError(f"not a valid gzip file ({exc})", source=src,
+                                  field="gzip") from None
+    return raw
+
+
+def decode_text(raw: bytes) -> str:
+    """Text of the file: UTF-8 (a BOM is dropped) when it decodes, else latin-1."""
+    try:
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        return raw.decode("latin-1")
+
+
+def norm_name(name: object) -> str:
+    """A header name reduced for matching.
+
+    Lower case; spaces, underscores and degree signs dropped; the TUM typo ``%)`` read as
+    ``%]``; a degree sign garbled by a wrong decoding (``Â°``) mended. So
+    ``"Ambient Temperature [°C] "`` -> ``"ambienttemperature[c]"`` and ``"max. SoC [%)"``
+    -> ``"max.soc[%]"``.
+    """
+    s = str(name).replace("\ufeff", "").replace("Â°", "°").strip().lower()
+    s = s.replace("%)", "%]")
+    return re.sub(r"[\s_°]+", "", s)
+
+
+def first_line(text: str) -> str:
+    """The first non-blank line of ``text`` ('' when there is none)."""
+    for line in text.splitlines():
+        if line.strip():
+            return line
+    return ""
+
+
+@dataclass
+class Table:
+    """A delimited file read as text: the header and the rows, by column position."""
+
+    source: str
+    header: list[str]
+    index: dict[str, int]
+    frame: pd.DataFrame
+    lines: np.ndarray  # 1-based line number in the file of each row (the row reported)
+
+    def find(self, *aliases: str) -> int | None:
+        """Position of the first header matching one of the normalised ``aliases``."""
+        for a in aliases:
+            if a in self.index:
+                return self.index[a]
+        return None
+
+    def name(self, pos: int) -> str:
+        """The header as written (stripped) at position ``pos``."""
+        return self.header[pos].strip()
+
+    def keep(self, mask: np.ndarray) -> None:
+        """Keep only the rows where ``mask`` is true."""
+        self.frame = self.frame.loc[mask].reset_index(drop=True)
+        self.lines = self.lines[mask]
+
+
+def read_table(text: str, src: str, sep: str) -> Table:
+    """Parse ``text``: a header line, then rows separated by ``sep``.
+
+    Duplicated headers: the first one counts. Rows that are entirely blank are dropped.
+
+    Raises
+    ------
+    EvsimInputError
+        Empty file, no data rows, or rows that do not split into the header's columns.
+    """
+    if not text.strip():
+        raise EvsimInputError("the file is empty", source=src, field="header")
+    lines = text.splitlines()
+    h = next(i for i, ln in enumerate(lines) if ln.strip())
+    header = next(csv.reader([lines[h]], delimiter=sep))
+    index: dict[str, int] = {}
+    for pos, col in enumerate(header):
+        index.setdefault(norm_name(col), pos)
+    try:
+        frame = pd.read_csv(io.StringIO(text), sep=sep, header=None, skiprows=h + 1,
+                            names=list(range(len(header))), skip_blank_lines=False,
+                            index_col=False, low_memory=False)
+    except pd.errors.EmptyDataError:
+        frame = pd.DataFrame(columns=list(range(len(header))))
+    except (pd.errors.ParserError, ValueError) as exc:
+        reason = str(exc).strip().splitlines()[-1]
+        raise EvsimInputError(f"cannot split the rows into the {len(header)} header columns: "
+                              f"{reason}", source=src) from None
+    line_no = np.arange(len(frame)) + h + 2
+    blank = frame.isna().all(axis=1).to_numpy()
+    table = Table(src, header, index, frame, line_no)
+    if blank.any():
+        table.keep(~blank)
+    if len(table.frame) == 0:
+        raise EvsimInputError("no data rows below the header", source=src,
+                              field=header[0].strip() if header else None)
+    return table
+
+
+def _as_float(raw: pd.Series) -> tuple[np.ndarray, np.ndarray]:
+    """(values, text_bad): values as float with NaN for blanks; where a cell held text."""
+    vals = np.array(pd.to_numeric(raw, errors="coerce"), dtype=np.float64)  # a copy
+    missing = np.asarray(raw.isna())
+    text_bad = ~np.isfinite(vals) & ~missing
+    return vals, text_bad
+
+
+def required_column(table: Table, pos: int) -> np.ndarray:
+    """A column that must be numeric and finite in every row."""
+    raw = table.frame[pos]
+    vals, _ = _as_float(raw)
+    bad = ~np.isfinite(vals)
+    if bad.any():
+        i = int(np.argmax(bad))
+        cell = raw.iloc[i]
+        shown = "" if pd.isna(cell) else str(cell)
+        raise EvsimInputError(f"non-numeric or missing value in row {table.lines[i]}",
+                              source=table.source, field=table.name(pos), value=shown)
+    return vals
+
+
+def optional_column(table: Table, pos: int) -> np.ndarray:
+    """A measured channel: blank or NaN cells come back as NaN; text is an error."""
+    raw = table.frame[pos]
+    vals, text_bad = _as_float(raw)
+    if text_bad.any():
+        i = int(np.argmax(text_bad))
+        raise EvsimInputError(f"non-numeric value in row {table.lines[i]}",
+                              source=table.source, field=table.name(pos),
+                              value=str(raw.iloc[i]))
+    vals[np.isinf(vals)] = np.nan
+    return vals
+
+
+def fill_gaps(time_s: np.ndarray, values: np.ndarray) -> tuple[np.ndarray | None, int]:
+    """NaN filled by linear interpolation in time (ends: the nearest valid value).
+
+    Returns ``(filled, n_filled)``; ``filled`` is None when no value is valid.
+    """
+    bad = ~np.isfinite(values)
+    n = int(bad.sum())
+    if n == 0:
+        return values, 0
+    if n == len(values):
+        return None, n
+    out = values.copy()
+    out[bad] = np.interp(time_s[bad], time_s[~bad], values[~bad])
+    return out, n
+
+
+def drop_duplicate_rows(table: Table) -> int:
+    """Drop rows repeating the row above in every column (a logger artefact)."""
+    f = table.frame
+    if len(f) < 2:
+        return 0
+    prev = f.shift()
+    same = np.array((f.eq(prev) | (f.isna() & prev.isna())).all(axis=1), dtype=bool)
+    same[0] = False
+    n = int(same.sum())
+    if n:
+        table.keep(~same)
+    return n
+
+
+def check_time(time_s: np.ndarray, src: str, field: str, lines: Iterable[int]) -> None:
+    """Time must be >= 0 and strictly increasing; the message names the row."""
+    line_no = np.asarray(list(lines) if not isinstance(lines, np.ndarray) else lines)
+    if len(time_s) < 2:
+        raise EvsimInputError(f"need at least 2 rows, found {len(time_s)}", source=src,
+                              field=field)
+    neg = time_s < 0.0
+    if neg.any():
+        i = int(np.argmax(neg))
+        raise EvsimInputError(f"time must not be negative (row {line_no[i]})", source=src,
+                              field=field, value=float(time_s[i]))
+    dt = np.diff(time_s)
+    if np.any(dt <= 0.0):
+        i = int(np.argmax(dt <= 0.0))
+        raise EvsimInputError(f"time must strictly increase (row {line_no[i + 1]}: "
+                              f"{time_s[i + 1]:g} after {time_s[i]:g})", source=src,
+                              field=field, value=float(time_s[i + 1]))
+
+
+def check_speed(speed: np.ndarray, src: str, field: str, lines: np.ndarray,
+                to_mps: float, noise_mps: float = 0.0) -> tuple[np.ndarray, int]:
+    """Speed in m/s from a column in its own unit; negatives within ``noise_mps`` read as 0.
+
+    Returns ``(speed_mps, n_zeroed)``.
+    """
+    v = speed * to_mps
+    neg = v < -noise_mps
+    if neg.any():
+        i = int(np.argmax(neg))
+        raise EvsimInputError(f"speed must not be negative (row {lines[i]})", source=src,
+                              field=field, value=float(speed[i]))
+    small = v < 0.0
+    n = int(small.sum())
+    if n:
+        v = np.where(small, 0.0, v)
+    return v, n
+
+
+def check_range(values: np.ndarray, lo: float, hi: float, src: str, field: str,
+                lines: np.ndarray, what: str) -> None:
+    """Every value within [lo, hi], else an error naming the first row outside."""
+    out = (values < lo) | (values > hi)
+    if out.any():
+        i = int(np.argmax(out))
+        raise EvsimInputError(f"{what} outside [{lo:g}, {hi:g}] (row {lines[i]})",
+                              source=src, field=field, value=float(values[i]))
+
+
+def implausible_to_nan(values: np.ndarray, lo: float, hi: float) -> tuple[np.ndarray, int]:
+    """Values outside [lo, hi] set to NaN (to be filled like missing cells)."""
+    out = np.isfinite(values) & ((values < lo) | (values > hi))
+    n = int(out.sum())
+    if n:
+        values = np.where(out, np.nan, values)
+    return values, n
+
+
+def linear_runs(time_s: np.ndarray, values: np.ndarray, min_s: float,
+                resolution: float) -> list[tuple[float, float]]:
+    """Intervals [s] where ``values`` ramps exactly linearly (to within its print
+    ``resolution``) and not flat, for at least ``min_s``: a gap in the recording that was
+    filled by linear interpolation.
+    """
+    if len(values) < 3:
+        return []
+    d1 = np.diff(values)
+    d2 = np.abs(np.diff(d1))
+    lin = (d2 <= 1.1 * resolution) & (np.abs(d1[1:]) > 0.5 * resolution)
+    edges = np.diff(np.concatenate([[0], lin.astype(np.int8), [0]]))
+    starts = np.flatnonzero(edges == 1)
+    ends = np.flatnonzero(edges == -1)
+    out = []
+    for a, b in zip(starts, ends, strict=True):
+        t0, t1 = float(time_s[a]), float(time_s[b + 1])
+        if t1 - t0 >= min_s:
+            out.append((t0, t1))
+    return out

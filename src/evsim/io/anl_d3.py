@@ -1,0 +1,269 @@
+"""Reader for Argonne's Downloadable Dynamometer Database (D3) test files.
+
+"This data is from the Downloadable Dynamometer Database and was generated at the
+Advanced Powertrain Research Facility (APRF) at Argonne National Laboratory under the
+funding and guidance of the U.S. Department of Energy."
+
+A D3 ``<test> Test Data.txt`` is tab-separated with one header line and 10 Hz rows.
+Columns are matched by normalised name (case, spaces and underscores ignored); only the
+time and the dyno speed are required:
+
+=================================  =========================================================
+column                             Trip field
+=================================  =========================================================
+Time[sec]                          time_s (pre-test rows dropped, restarted at 0; below)
+Dyno_Speed[mph]                    speed_mps
+HV_Battery_Current[A],             battery_power_w = I*V (D3 current is POSITIVE when
+HV_Battery_Voltage[V]              discharging, as the trip's power)
+HV_Battery_SOC[%]                  soc = SOC/100
+Test_Cell_Temp[C]                  ambient_c (the test cell's air)
+HV_Battery_Temp[C] (if present)    battery_temp_c
+Phase_#                            phase selection (below)
+=================================  =========================================================
+
+There is no grade column: a grade, where a test has one, is applied by the dyno as road
+load and is not recorded (``grade_pct`` is None, and there is no elevation).
+
+Time: the log starts 10 s before the test (``Time[sec]`` from -10). Rows with negative
+time are dropped and the time of the first row kept becomes 0 (``meta["time_origin_s"]``
+gives the file's time of that row; ``meta["dropped_pre_test_rows"]`` their count). Rows
+repeating the previous row in every column are dropped; dyno speed between -0.22 mph and
+0 reads as 0; blank or NaN cells in the optional channels are filled by linear
+interpolation in time (``meta["filled"]``).
+
+Phases: ``Phase_#`` numbers the test phases 1, 2, ... and is 0 before and after the test.
+The column is resampled, so at each phase edge one row carries an interpolated value (in
+the samples 0.93 or 0.966 from 0 to 1, 0.17 or 0.931 from 1 back to 0). Membership: a row
+with a whole phase number belongs to that phase; a row with a fractional value belongs to
+whichever of the two phases around it (the whole values of the nearest rows before and
+after) its value is closer to, i.e. to the nearer edge in time, ties to the earlier phase.
+(Plain rounding would be wrong at a drop to 0 from phase 3 or above: 0.6 between 3 and 0
+would land in phase 1.) ``phases=None`` keeps every row from time 0 on, the phase-0 rows
+included; an int or a list of ints keeps the rows of those phases (phase 0 is not a test
+phase and cannot be chosen). Selected phases are kept in the file's order; where they are
+not adjacent, each following block starts one sample period (the median time step) after
+the end of the block before, so the trip's time is continuous and strictly increasing.
+``meta["phase_spans_s"]`` gives each phase's first and last row in the file's time.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..cycles import MPH_TO_MPS
+from ..errors import EvsimInputError
+from ._common import (
+    SPEED_NOISE_MPS,
+    Table,
+    check_speed,
+    decode_text,
+    drop_duplicate_rows,
+    fill_gaps,
+    optional_column,
+    read_bytes,
+    read_table,
+    required_column,
+    trip_name,
+)
+from .trip import Trip
+
+ATTRIBUTION = ("This data is from the Downloadable Dynamometer Database and was generated at the "
+               "Advanced Powertrain Research Facility (APRF) at Argonne National Laboratory "
+               "under the funding and guidance of the U.S. Department of Energy.")
+
+#: Normalised header names of the channels used.
+COLUMNS: dict[str, tuple[str, ...]] = {
+    "time": ("time[sec]", "time[s]"),
+    "speed": ("dynospeed[mph]", "dynospd[mph]"),
+    "phase": ("phase#", "phase"),
+    "current": ("hvbatterycurrent[a]",),
+    "voltage": ("hvbatteryvoltage[v]",),
+    "soc": ("hvbatterysoc[%]",),
+    "ambient": ("testcelltemp[c]", "testcelltemperature[c]"),
+    "battery_temp": ("hvbatterytemp[c]", "hvbatterytemperature[c]"),
+}
+
+
+def read_anl_d3(path: str | Path, phases: int | Iterable[int] | None = None) -> Trip:
+    """Read an Argonne D3 dynamometer test (``61505014 Test Data.txt``, optionally gzipped).
+
+    Parameters
+    ----------
+    path : str or Path
+        The test file.
+    phases : int, list of int or None, default None
+        Test phases to keep (``Phase_#``); None keeps the whole test from time 0. Phase
+        membership and joining are described in the module docstring.
+
+    Returns
+    -------
+    Trip
+        ``format="anl_d3"``, ``grade_pct`` None, ``aux_power_w`` None; ``meta`` holds the
+        phases, their spans, the time origin and the attribution the publisher requires.
+
+    Raises
+    ------
+    EvsimInputError
+        Unreadable or empty file, no time or dyno-speed column, a non-numeric or missing
+        time or speed, time that does not strictly increase, no rows at time >= 0,
+        negative speed, a phase that is not in the file (the message lists those that
+        are), or ``phases`` given for a file without ``Phase_#``.
+    """
+    return parse_anl_d3(read_bytes(path), str(path), phases=phases)
+
+
+def _missing(table: Table, field: str) -> EvsimInputError:
+    found = ", ".join(h.strip() for h in table.header)
+    return EvsimInputError(f"missing column (found: {found})", source=table.source, field=field)
+
+
+def assign_phases(phase: np.ndarray) -> np.ndarray:
+    """Whole phase number of each row from the (edge-interpolated) ``Phase_#`` column."""
+    whole = np.abs(phase - np.rint(phase)) < 1e-6
+    out = np.rint(phase)
+    frac = np.flatnonzero(~whole)
+    idx = np.flatnonzero(whole)
+    if frac.size and idx.size:
+        nxt = np.searchsorted(idx, frac)
+        before = phase[idx[np.maximum(nxt - 1, 0)]]
+        after = phase[idx[np.minimum(nxt, idx.size - 1)]]
+        before = np.where(nxt == 0, after, before)
+        after = np.where(nxt == idx.size, before, after)
+        val = phase[frac]
+        out[frac] = np.where(np.abs(val - before) <= np.abs(val - after), before, after)
+    return out.astype(np.int64)
+
+
+def _phase_list(phases: int | Iterable[int], src: str, field: str) -> list[int]:
+    items = [phases] if isinstance(phases, int | np.integer) else phases
+    try:
+        items = list(items)  # type: ignore[arg-type]
+    except TypeError:
+        raise EvsimInputError("phases must be an int or a list of ints", source=src,
+                              field=field, value=phases) from None
+    out = []
+    for p in items:
+        if isinstance(p, bool) or not isinstance(p, int | np.integer | float) or (
+                isinstance(p, float) and not p.is_integer()):
+            raise EvsimInputError("phases must be whole numbers", source=src, field=field,
+                                  value=p)
+        out.append(int(p))
+    if not out:
+        raise EvsimInputError("no phase given", source=src, field=field, value=phases)
+    return sorted(set(out))
+
+
+def parse_anl_d3(raw: bytes, src: str, *,
+                 phases: int | Iterable[int] | None = None) -> Trip:
+    """:func:`read_anl_d3` on the file's (gunzipped) bytes; ``src`` is its path."""
+    table = read_table(decode_text(raw), src, "\t")
+    pos = {key: table.find(*aliases) for key, aliases in COLUMNS.items()}
+    if pos["time"] is None:
+        raise _missing(table, "Time[sec]")
+    if pos["speed"] is None:
+        raise _missing(table, "Dyno_Speed[mph]")
+    meta: dict[str, Any] = {"columns": [h.strip() for h in table.header],
+                            "attribution": ATTRIBUTION,
+                            "dropped_duplicate_rows": drop_duplicate_rows(table)}
+    t_name = table.name(pos["time"])
+    t_all = required_column(table, pos["time"])
+    dt = np.diff(t_all)
+    if np.any(dt <= 0.0):
+        i = int(np.argmax(dt <= 0.0))
+        raise EvsimInputError(f"time must strictly increase (row {table.lines[i + 1]}: "
+                              f"{t_all[i + 1]:g} after {t_all[i]:g})", source=src,
+                              field=t_name, value=float(t_all[i + 1]))
+    dt_nominal = float(np.median(dt)) if dt.size else 0.1
+    kept = t_all >= 0.0
+    meta["dropped_pre_test_rows"] = int((~kept).sum())
+    if not kept.any():
+        raise EvsimInputError("no rows at time >= 0 (the test itself)", source=src,
+                              field=t_name, value=float(t_all[-1]))
+
+    phase_field = table.name(pos["phase"]) if pos["phase"] is not None else "Phase_#"
+    assigned = None
+    if pos["phase"] is not None:
+        raw_phase = required_column(table, pos["phase"])
+        if np.any(raw_phase < 0.0):
+            i = int(np.argmax(raw_phase < 0.0))
+            raise EvsimInputError(f"negative phase number (row {table.lines[i]})",
+                                  source=src, field=phase_field, value=float(raw_phase[i]))
+        assigned = assign_phases(raw_phase)
+        present = sorted({int(p) for p in assigned[kept]} - {0})
+        meta["phases_present"] = present
+        meta["phase_spans_s"] = {p: (float(t_all[kept & (assigned == p)][0]),
+                                     float(t_all[kept & (assigned == p)][-1])) for p in present}
+
+    if phases is None:
+        mask = kept
+        meta["phases"] = None
+    else:
+        if assigned is None:
+            raise EvsimInputError("phases given but the file has no phase column",
+                                  source=src, field="Phase_#", value=phases)
+        wanted = _phase_list(phases, src, phase_field)
+        unknown = [p for p in wanted if p not in meta["phases_present"]]
+        if unknown:
+            listed = ", ".join(str(p) for p in meta["phases_present"]) or "none"
+            raise EvsimInputError(f"unknown phase {unknown[0]}; phases in the file: {listed}",
+                                  source=src, field=phase_field, value=unknown[0])
+        mask = kept & np.isin(assigned, wanted)
+        meta["phases"] = wanted
+
+    rows = np.flatnonzero(mask)
+    t_file = t_all[rows]
+    meta["time_origin_s"] = float(t_file[0]) + 0.0  # no -0.0
+    breaks = np.flatnonzero(np.diff(rows) > 1) + 1
+    t = np.empty_like(t_file)
+    start, offset = 0, 0.0
+    for end in [*breaks.tolist(), rows.size]:
+        block = t_file[start:end]
+        t[start:end] = offset + (block - block[0])
+        offset = t[end - 1] + dt_nominal
+        start = end
+    meta["joined_blocks"] = int(breaks.size + 1)
+    table.keep(mask)
+
+    v, n_zero = check_speed(required_column(table, pos["speed"]), src,
+                            table.name(pos["speed"]), table.lines, MPH_TO_MPS,
+                            SPEED_NOISE_MPS)
+    meta["speed_noise_zeroed"] = n_zero
+    if len(t) < 2:
+        raise EvsimInputError(f"need at least 2 rows, found {len(t)}", source=src,
+                              field=t_name)
+
+    filled: dict[str, int] = {}
+    ch: dict[str, np.ndarray | None] = {}
+    for key in ("current", "voltage", "soc", "ambient", "battery_temp"):
+        p = pos[key]
+        if p is None:
+            ch[key] = None
+            continue
+        x, n_nan = fill_gaps(t, optional_column(table, p))
+        if n_nan:
+            filled[table.name(p)] = n_nan
+        ch[key] = x
+    meta["filled"] = filled
+
+    power = None
+    if ch["current"] is not None and ch["voltage"] is not None:
+        power = ch["current"] * ch["voltage"]
+        meta["battery_power_sign"] = (f"{table.name(pos['current'])} * "
+                                      f"{table.name(pos['voltage'])}: D3 current is positive "
+                                      "when discharging; positive = discharge here")
+    if ch["ambient"] is not None:
+        meta["test_cell_temp_c"] = {"mean": float(np.mean(ch["ambient"])),
+                                    "min": float(np.min(ch["ambient"])),
+                                    "max": float(np.max(ch["ambient"]))}
+    meta["grade"] = "not recorded: a test grade is applied by the dyno as road load"
+    name = trip_name(src)
+    if name.lower().endswith(" test data"):
+        name = name[: -len(" test data")].strip()
+    soc = ch["soc"] / 100.0 if ch["soc"] is not None else None
+    return Trip(name=name, source=src, format="anl_d3", time_s=t, speed_mps=v,
+                ambient_c=ch["ambient"], battery_power_w=power, soc=soc,
+                battery_temp_c=ch["battery_temp"], meta=meta)

@@ -1,0 +1,197 @@
+"""A measured trip: what a reader of measured data returns.
+
+A :class:`Trip` holds the measured speed against time, plus whatever else the source
+recorded (elevation, grade, extra HV loads, ambient and battery temperature, battery power,
+state of charge). :meth:`Trip.to_cycle` turns it into a :class:`~evsim.cycles.Cycle` the
+simulator runs; :attr:`Trip.measured_battery_energy_wh` is the figure to compare the
+simulated battery energy with.
+
+Sign convention: ``battery_power_w`` is POSITIVE when the battery discharges, whatever the
+source's own convention (the readers convert; ``meta["battery_power_sign"]`` says how).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..cycles import Cycle
+from ..errors import EvsimInputError
+from .grade import DEFAULT_WINDOW_M, grade_from_elevation
+
+#: Formats a trip can come from (``Trip.format``).
+FORMATS: tuple[str, ...] = ("tum", "anl_d3", "gpx", "generic")
+
+_OPTIONAL = ("elevation_m", "grade_pct", "aux_power_w", "ambient_c", "battery_power_w", "soc",
+             "battery_temp_c")
+
+
+@dataclass(frozen=True, eq=False)
+class Trip:
+    """A measured drive: speed against time and the channels recorded with it.
+
+    The arrays are read-only and all have the length of ``time_s``.
+
+    Attributes
+    ----------
+    name : str
+        Short name (the file's stem, e.g. ``"TripA01"`` or ``"61505014"``).
+    source : str
+        The file it was read from.
+    format : str
+        One of :data:`FORMATS`: ``"tum"``, ``"anl_d3"``, ``"gpx"``, ``"generic"``.
+    time_s : numpy.ndarray
+        Time from the start [s]: 0 at the first point, strictly increasing.
+    speed_mps : numpy.ndarray
+        Vehicle speed [m/s], >= 0.
+    elevation_m : numpy.ndarray or None
+        Elevation [m].
+    grade_pct : numpy.ndarray or None
+        Road grade as given by the source [%] (rise/run*100); None when not given (see
+        :meth:`to_cycle` for grade from elevation).
+    aux_power_w : numpy.ndarray or None
+        Measured extra load on the HV battery [W], e.g. heating + air conditioning, >= 0.
+    ambient_c : numpy.ndarray or None
+        Ambient (or test-cell) temperature [degC].
+    battery_power_w : numpy.ndarray or None
+        Measured battery power [W], POSITIVE = discharge.
+    soc : numpy.ndarray or None
+        Battery state of charge reported by the BMS [-], 0..1.
+    battery_temp_c : numpy.ndarray or None
+        Battery temperature [degC].
+    meta : dict
+        Free-form details: columns found, phases selected, sign conventions, warnings,
+        data from a trip overview, ...
+    """
+
+    name: str
+    source: str
+    format: str
+    time_s: np.ndarray
+    speed_mps: np.ndarray
+    elevation_m: np.ndarray | None = None
+    grade_pct: np.ndarray | None = None
+    aux_power_w: np.ndarray | None = None
+    ambient_c: np.ndarray | None = None
+    battery_power_w: np.ndarray | None = None
+    soc: np.ndarray | None = None
+    battery_temp_c: np.ndarray | None = None
+    meta: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        src = self.source or self.name
+        if self.format not in FORMATS:
+            raise EvsimInputError(f"unknown trip format (known: {', '.join(FORMATS)})",
+                                  source=src, field="format", value=self.format)
+        t = self._array("time_s", self.time_s, None)
+        n = len(t)
+        if n < 2:
+            raise EvsimInputError(f"need at least 2 points, got {n}", source=src,
+                                  field="time_s")
+        if t[0] != 0.0:
+            raise EvsimInputError("must start at 0", source=src, field="time_s",
+                                  value=float(t[0]))
+        if np.any(np.diff(t) <= 0.0):
+            i = int(np.argmax(np.diff(t) <= 0.0)) + 1
+            raise EvsimInputError(f"must strictly increase (index {i})", source=src,
+                                  field="time_s", value=float(t[i]))
+        v = self._array("speed_mps", self.speed_mps, n)
+        if np.any(v < 0.0):
+            i = int(np.argmax(v < 0.0))
+            raise EvsimInputError(f"must not be negative (index {i})", source=src,
+                                  field="speed_mps", value=float(v[i]))
+        object.__setattr__(self, "time_s", t)
+        object.__setattr__(self, "speed_mps", v)
+        for name in _OPTIONAL:
+            val = getattr(self, name)
+            if val is not None:
+                object.__setattr__(self, name, self._array(name, val, n))
+
+    def _array(self, name: str, values: Any, n: int | None) -> np.ndarray:
+        x = np.array(values, dtype=np.float64)
+        src = self.source or self.name
+        if x.ndim != 1:
+            raise EvsimInputError("must be one-dimensional", source=src, field=name)
+        if n is not None and len(x) != n:
+            raise EvsimInputError(f"has {len(x)} points, time_s has {n}", source=src,
+                                  field=name)
+        if not np.all(np.isfinite(x)):
+            i = int(np.argmax(~np.isfinite(x)))
+            raise EvsimInputError(f"non-finite value at index {i}", source=src, field=name,
+                                  value=float(x[i]))
+        x.flags.writeable = False
+        return x
+
+    def __repr__(self) -> str:
+        present = [n for n in _OPTIONAL if getattr(self, n) is not None]
+        return (f"Trip(name={self.name!r}, format={self.format!r}, points={len(self.time_s)}, "
+                f"duration_s={self.duration_s:.1f}, distance_km={self.distance_km:.3f}, "
+                f"channels={present})")
+
+    @property
+    def duration_s(self) -> float:
+        """Length of the trip [s]."""
+        return float(self.time_s[-1] - self.time_s[0])
+
+    @property
+    def distance_km(self) -> float:
+        """Distance driven, trapezoidal integral of the speed [km]."""
+        return float(np.trapezoid(self.speed_mps, self.time_s) / 1000.0)
+
+    @property
+    def measured_battery_energy_wh(self) -> float | None:
+        """Net energy out of the battery, trapezoidal integral of ``battery_power_w`` [Wh].
+
+        Positive when the battery delivered more than it took back; None when the
+        battery power was not measured.
+        """
+        if self.battery_power_w is None:
+            return None
+        return float(np.trapezoid(self.battery_power_w, self.time_s) / 3600.0)
+
+    def grade(self, window_m: float = DEFAULT_WINDOW_M) -> np.ndarray | None:
+        """The grade the cycle gets [%]: as given, else from elevation, else None.
+
+        Parameters
+        ----------
+        window_m : float, default 200
+            Smoothing window over distance [m] when the grade comes from elevation (see
+            :func:`~evsim.io.grade.grade_from_elevation`).
+        """
+        if self.grade_pct is not None:
+            return self.grade_pct
+        if self.elevation_m is not None:
+            return grade_from_elevation(self.time_s, self.speed_mps, self.elevation_m,
+                                        window_m=window_m)
+        return None
+
+    def to_cycle(self, grade_window_m: float = DEFAULT_WINDOW_M) -> Cycle:
+        """The trip as a drive cycle for :func:`evsim.simulate`.
+
+        Parameters
+        ----------
+        grade_window_m : float, default 200
+            Smoothing window over distance [m] for grade computed from elevation; unused
+            when the source gives the grade or has no elevation.
+
+        Returns
+        -------
+        Cycle
+            Speed, grade (given; else from elevation; else None, i.e. flat), the measured
+            extra HV load as ``aux_power_w`` and the ambient temperature, named and
+            sourced like the trip; ``dynamometer`` is set for ANL D3 tests. The arrays
+            are copies.
+        """
+        def _copy(x: np.ndarray | None) -> np.ndarray | None:
+            return None if x is None else np.array(x, dtype=np.float64)
+
+        grade = self.grade(grade_window_m)
+        title = f"measured trip {self.name} ({self.format})"
+        if self.meta.get("phases"):
+            title += f", phases {', '.join(str(p) for p in self.meta['phases'])}"
+        return Cycle(name=self.name, time_s=_copy(self.time_s), speed_mps=_copy(self.speed_mps),
+                     grade_pct=_copy(grade), source=self.source, title=title,
+                     aux_power_w=_copy(self.aux_power_w), ambient_c=_copy(self.ambient_c),
+                     dynamometer=self.format == "anl_d3")

@@ -1,0 +1,373 @@
+"""Reader for the TU Munich BMW i3 trips ("Battery and Heating Data in Real Driving Cycles").
+
+Steinstraeter, Heinrich & Lienkamp, TU Munich FTM, IEEE DataPort 2020: real drives with
+a BMW i3 (60 Ah) around Munich, logged at 10 Hz. One semicolon-separated file per trip
+(latin-1 or UTF-8, CRLF or LF), a header line, 22 to 48 columns depending on the trip.
+
+Columns are matched by normalised name (case, spaces, underscores and the degree sign
+ignored; the ``%)`` typo read as ``%]``; the first of duplicated headers counts), so the
+header variants of the dataset all read. Only ``Time [s]`` and ``Velocity [km/h]`` are
+required; everything else is taken when present:
+
+========================================  ================================================
+column                                    Trip field
+========================================  ================================================
+Time [s]                                  time_s (shifted to start at 0)
+Velocity [km/h]                           speed_mps
+Elevation [m]                             elevation_m (map based, whole metres)
+Battery Voltage [V], Battery Current [A]  battery_power_w = -V*I (the file's current is
+                                          NEGATIVE when discharging; the trip's power is
+                                          positive when discharging)
+SoC [%]                                   soc = SoC/100 (the BMS value, not the displayed)
+Heating Power CAN [kW] (see below)        aux_power_w = (heating + air con) * 1000
+AirCon Power [kW]
+Ambient Temperature [°C]                  ambient_c (else Ambient Temperature Sensor)
+Battery Temperature [°C]                  battery_temp_c
+========================================  ================================================
+
+Cleaning (counts in ``meta``): rows repeating the previous row in every column are
+dropped (``dropped_duplicate_rows``); speed between -0.36 km/h and 0 reads as 0. In the
+optional channels a blank or NaN cell, or a value outside a physical range (elevation
+-500..9000 m, voltage 1..1500 V, current +-2000 A, SoC 0..100 %, temperatures -60..70 /
+-60..100 degC, HVAC power +-100 kW), is treated as missing and filled by linear
+interpolation in time (``meta["filled"]``, of which out of range:
+``meta["implausible"]``); a channel with no valid value is absent.
+Negative HVAC power (the air-conditioning channel reads down to -0.17 kW in TripB02, a
+sensor offset: the compressor cannot feed power back) is set to 0
+(``meta["clipped_negative"]``). Text in any used cell, or a missing time or speed, is an
+error naming the row (file line).
+
+Heating channel: in the sample, ``Heating Power CAN [kW]`` is stale in the summer trips
+A03, A05 and A06 (A06 reports 5.3 kW for the whole drive, in 26-31 degC, while the battery
+delivered 1.1 kW in total at standstill). With ``heating="auto"`` (the default) the reader
+checks the energy balance at standstill (vehicle stopped for at least 2 s either side,
+at least 10 s of such samples): there the battery supplies the HVAC plus the 12 V system,
+so the median of (battery power - heating - air con) must not be negative; it is +430 to
++560 W where the channels agree. When the CAN heating channel fails (median below
+-200 W), the first of ``Heating Power LIN [W]`` and ``Requested Heating Power [W]`` that
+passes is used instead, and a :class:`~evsim.io.MeasuredDataWarning` says so; when none
+passes, the CAN channel is kept with a warning. ``meta["heating_source"]`` and
+``meta["hvac_check"]`` record what was found. ``heating="can"`` / ``"lin"`` /
+``"requested"`` / ``"none"`` choose the channel without the check.
+
+Recording gaps: where the battery current ramps exactly linearly (to its 0.01 A print
+resolution) for 5 s or more, the publisher filled a gap in the log by interpolating every
+channel (TripB02, 39.3-199.1 s: speed, power and heating ramp to 35 km/h, 52 kW and 40 kW,
+then jump back). Such intervals are listed in ``meta["suspect_intervals_s"]`` with a
+warning; the data are left as published.
+
+Overview: when ``Overview.csv`` (or ``Overview.csv.gz``) sits in the same folder, its row
+for the trip goes into ``meta["overview"]``, with ``meta["cabin_set_point_c"]`` ("Target
+Cabin Temperature"), ``meta["ambient_start_c"]`` and ``meta["note"]``. It is optional; a
+problem reading it is recorded in ``meta["overview_error"]`` only.
+"""
+
+from __future__ import annotations
+
+import io
+import warnings
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from ..cycles import KMH_TO_MPS
+from ..errors import EvsimInputError
+from ._common import (
+    SPEED_NOISE_MPS,
+    MeasuredDataWarning,
+    Table,
+    check_speed,
+    check_time,
+    decode_text,
+    drop_duplicate_rows,
+    fill_gaps,
+    implausible_to_nan,
+    linear_runs,
+    norm_name,
+    optional_column,
+    read_bytes,
+    read_table,
+    required_column,
+    trip_name,
+)
+from .trip import Trip
+
+#: Normalised header names of the channels used (see :func:`evsim.io._common.norm_name`).
+COLUMNS: dict[str, tuple[str, ...]] = {
+    "time": ("time[s]",),
+    "speed": ("velocity[km/h]",),
+    "elevation": ("elevation[m]",),
+    "voltage": ("batteryvoltage[v]",),
+    "current": ("batterycurrent[a]",),
+    "soc": ("soc[%]",),
+    "heating_can": ("heatingpowercan[kw]",),
+    "heating_lin": ("heatingpowerlin[w]",),
+    "heating_requested": ("requestedheatingpower[w]",),
+    "aircon": ("airconpower[kw]",),
+    "ambient": ("ambienttemperature[c]", "ambienttemperaturesensor[c]"),
+    "battery_temp": ("batterytemperature[c]",),
+}
+
+#: heating= choices: channel key and factor to W.
+HEATING_CHANNELS: dict[str, tuple[str, float]] = {
+    "can": ("heating_can", 1000.0),
+    "lin": ("heating_lin", 1.0),
+    "requested": ("heating_requested", 1.0),
+}
+
+#: Standstill energy balance: median(battery - heating - air con) below this fails [W].
+HVAC_RESIDUAL_MIN_W = -200.0
+#: Standstill: no motion within this many seconds either side [s]; at least this much [s].
+STANDSTILL_HOLD_S = 2.0
+STANDSTILL_MIN_S = 10.0
+#: Linear ramps at least this long are flagged as interpolated gaps [s].
+GAP_MIN_S = 5.0
+
+_RANGES = {  # channel -> (lo, hi) in the file's unit
+    "elevation": (-500.0, 9000.0),
+    "voltage": (1.0, 1500.0),
+    "current": (-2000.0, 2000.0),
+    "soc": (0.0, 100.0),
+    "heating_can": (-100.0, 100.0),
+    "heating_lin": (-100e3, 100e3),
+    "heating_requested": (-100e3, 100e3),
+    "aircon": (-100.0, 100.0),
+    "ambient": (-60.0, 70.0),
+    "battery_temp": (-60.0, 100.0),
+}
+
+
+def read_tum(path: str | Path, *, heating: str = "auto") -> Trip:
+    """Read one TUM BMW i3 trip file (``TripA01.csv``, optionally gzipped).
+
+    Parameters
+    ----------
+    path : str or Path
+        The trip file.
+    heating : {"auto", "can", "lin", "requested", "none"}, default "auto"
+        Which heating channel goes into ``aux_power_w``: ``Heating Power CAN [kW]``,
+        ``Heating Power LIN [W]``, ``Requested Heating Power [W]``, none, or (auto) CAN
+        unless it fails the standstill energy balance (module docstring).
+
+    Returns
+    -------
+    Trip
+        ``format="tum"``; ``meta`` holds the columns, the cleaning counts, the heating
+        channel used, warnings and the Overview row when found.
+
+    Raises
+    ------
+    EvsimInputError
+        Unreadable or empty file, no ``Time [s]`` or ``Velocity [km/h]`` column, a
+        non-numeric or missing time or speed, negative or non-increasing time, negative
+        speed, text in a used column, an unknown ``heating`` or a requested heating
+        channel the file lacks.
+    """
+    return parse_tum(read_bytes(path), str(path), heating=heating)
+
+
+def _warn(meta: dict[str, Any], message: str) -> None:
+    meta.setdefault("warnings", []).append(message)
+    warnings.warn(message, MeasuredDataWarning, stacklevel=4)
+
+
+def _missing(table: Table, field: str) -> EvsimInputError:
+    found = ", ".join(h.strip() for h in table.header)
+    return EvsimInputError(f"missing column (found: {found})", source=table.source, field=field)
+
+
+def parse_tum(raw: bytes, src: str, *, heating: str = "auto") -> Trip:
+    """:func:`read_tum` on the file's (gunzipped) bytes; ``src`` is its path."""
+    if heating not in (*HEATING_CHANNELS, "auto", "none"):
+        raise EvsimInputError("unknown heating channel (auto, can, lin, requested, none)",
+                              source=src, field="heating", value=heating)
+    table = read_table(decode_text(raw), src, ";")
+    pos = {key: table.find(*aliases) for key, aliases in COLUMNS.items()}
+    if pos["time"] is None:
+        raise _missing(table, "Time [s]")
+    if pos["speed"] is None:
+        raise _missing(table, "Velocity [km/h]")
+    meta: dict[str, Any] = {
+        "columns": [h.strip() for h in table.header],
+        "dropped_duplicate_rows": drop_duplicate_rows(table),
+    }
+    t_name, v_name = table.name(pos["time"]), table.name(pos["speed"])
+    t = required_column(table, pos["time"])
+    check_time(t, src, t_name, table.lines)
+    meta["time_offset_s"] = float(t[0])
+    t = t - t[0]
+    v, n_zero = check_speed(required_column(table, pos["speed"]), src, v_name, table.lines,
+                            KMH_TO_MPS, SPEED_NOISE_MPS)
+    meta["speed_noise_zeroed"] = n_zero
+
+    filled: dict[str, int] = {}
+    implausible: dict[str, int] = {}
+    channels: dict[str, np.ndarray | None] = {}
+    for key, (lo, hi) in _RANGES.items():
+        p = pos[key]
+        if p is None:
+            channels[key] = None
+            continue
+        x, n_out = implausible_to_nan(optional_column(table, p), lo, hi)
+        x, n_nan = fill_gaps(t, x)
+        if n_out:
+            implausible[table.name(p)] = n_out
+        if n_nan:
+            filled[table.name(p)] = n_nan
+        channels[key] = x
+    meta["filled"] = filled
+    meta["implausible"] = implausible
+
+    clipped: dict[str, int] = {}
+    for key in ("heating_can", "heating_lin", "heating_requested", "aircon"):
+        x = channels[key]
+        if x is not None and np.any(x < 0.0):
+            clipped[table.name(pos[key])] = int(np.sum(x < 0.0))
+            channels[key] = np.maximum(x, 0.0)
+    meta["clipped_negative"] = clipped
+
+    battery_power = None
+    if channels["voltage"] is not None and channels["current"] is not None:
+        battery_power = -channels["voltage"] * channels["current"]
+        meta["battery_power_sign"] = (f"-({table.name(pos['voltage'])} * "
+                                      f"{table.name(pos['current'])}): the file's current is "
+                                      "negative when discharging; positive = discharge here")
+
+    aux = _hvac(table, pos, channels, t, v, battery_power, heating, meta)
+
+    name = trip_name(src)
+    if pos["current"] is not None and channels["current"] is not None:
+        gaps = linear_runs(t, channels["current"], GAP_MIN_S, 0.01)
+    else:
+        gaps = linear_runs(t, v / KMH_TO_MPS, GAP_MIN_S, 0.01)
+    meta["suspect_intervals_s"] = gaps
+    if gaps:
+        spans = ", ".join(f"{a:.1f}-{b:.1f} s" for a, b in gaps)
+        _warn(meta, f"{src}: the recording ramps linearly over {spans}: a gap in the log "
+                    "filled by interpolation; speed, distance and energy there are not measured")
+
+    _overview(Path(src), name, meta)
+    soc = channels["soc"] / 100.0 if channels["soc"] is not None else None
+    return Trip(name=name, source=src, format="tum", time_s=t, speed_mps=v,
+                elevation_m=channels["elevation"], aux_power_w=aux,
+                ambient_c=channels["ambient"], battery_power_w=battery_power, soc=soc,
+                battery_temp_c=channels["battery_temp"], meta=meta)
+
+
+def _standstill(t: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Samples with no motion within +-STANDSTILL_HOLD_S."""
+    moving = np.concatenate([[0], np.cumsum(v > 0.0)])
+    lo = np.searchsorted(t, t - STANDSTILL_HOLD_S, side="left")
+    hi = np.searchsorted(t, t + STANDSTILL_HOLD_S, side="right")
+    return (moving[hi] - moving[lo]) == 0
+
+
+def _hvac(table: Table, pos: dict[str, int | None], channels: dict[str, np.ndarray | None],
+          t: np.ndarray, v: np.ndarray, battery_power: np.ndarray | None, heating: str,
+          meta: dict[str, Any]) -> np.ndarray | None:
+    """aux_power_w [W] = heating + air con, the heating channel chosen per ``heating``."""
+    src = table.source
+    aircon = channels["aircon"] * 1000.0 if channels["aircon"] is not None else None
+    options: dict[str, np.ndarray] = {}
+    for choice, (key, factor) in HEATING_CHANNELS.items():
+        if channels[key] is not None:
+            options[choice] = channels[key] * factor
+
+    heat: np.ndarray | None = None
+    chosen: str | None = None
+    if heating in HEATING_CHANNELS:
+        key = HEATING_CHANNELS[heating][0]
+        if heating not in options:
+            field = {"can": "Heating Power CAN [kW]", "lin": "Heating Power LIN [W]",
+                     "requested": "Requested Heating Power [W]"}[heating]
+            raise _missing(table, field) if pos[key] is None else EvsimInputError(
+                "no valid value in the column", source=src, field=field)
+        chosen = heating
+    elif heating == "auto" and options:
+        chosen = next(iter(options))
+        still = _standstill(t, v)
+        dt = float(np.median(np.diff(t)))
+        still_s = float(still.sum()) * dt
+        check: dict[str, Any] = {"standstill_s": round(still_s, 1),
+                                 "threshold_w": HVAC_RESIDUAL_MIN_W, "residual_w": {}}
+        if battery_power is not None and still_s >= STANDSTILL_MIN_S:
+            ac = aircon[still] if aircon is not None else 0.0
+            passing = []
+            for choice, h in options.items():
+                r = float(np.median(battery_power[still] - h[still] - ac))
+                check["residual_w"][table.name(pos[HEATING_CHANNELS[choice][0]])] = round(r)
+                if r >= HVAC_RESIDUAL_MIN_W:
+                    passing.append(choice)
+            first = next(iter(options))
+            first_name = table.name(pos[HEATING_CHANNELS[first][0]])
+            if first not in passing:
+                if passing:
+                    chosen = passing[0]
+                    used = table.name(pos[HEATING_CHANNELS[chosen][0]])
+                    _warn(meta, f"{src}: '{first_name}' fails the standstill energy balance "
+                                f"(median battery - HVAC {check['residual_w'][first_name]} W "
+                                f"over {still_s:.0f} s): using '{used}' for heating")
+                else:
+                    _warn(meta, f"{src}: no heating channel passes the standstill energy "
+                                f"balance (median battery - HVAC "
+                                f"{check['residual_w'][first_name]} W with '{first_name}'); "
+                                "aux_power_w may overstate the HVAC load")
+        else:
+            check["skipped"] = ("no battery power" if battery_power is None
+                                else f"less than {STANDSTILL_MIN_S:g} s at standstill")
+        meta["hvac_check"] = check
+    if chosen is not None:
+        heat = options[chosen]
+        meta["heating_source"] = table.name(pos[HEATING_CHANNELS[chosen][0]])
+    else:
+        meta["heating_source"] = None
+    if heat is None and aircon is None:
+        return None
+    if heat is None:
+        return aircon
+    return heat if aircon is None else heat + aircon
+
+
+def _overview(path: Path, name: str, meta: dict[str, Any]) -> None:
+    """The trip's row of an Overview.csv(.gz) beside the file into ``meta``."""
+    folder = path.parent
+    candidates = [folder / "Overview.csv", folder / "Overview.csv.gz"]
+    found = next((p for p in candidates if p.is_file()), None)
+    if found is None:
+        return
+    try:
+        text = decode_text(read_bytes(found))
+        head = text.splitlines()[0] if text.strip() else ""
+        sep = ";" if head.count(";") > head.count(",") else ","
+        df = pd.read_csv(io.StringIO(text), sep=sep, dtype=str, keep_default_na=False)
+    except (EvsimInputError, pd.errors.ParserError, pd.errors.EmptyDataError,
+            ValueError) as exc:
+        meta["overview_error"] = f"{found}: {exc}"
+        return
+    cols = {norm_name(c): c for c in df.columns}
+    trip_col = cols.get("trip")
+    if trip_col is None:
+        meta["overview_error"] = f"{found}: no 'Trip' column"
+        return
+    rows = df[df[trip_col].str.strip().str.lower() == name.lower()]
+    if rows.empty:
+        return
+    row = {str(c).strip(): (str(v).strip() or None) for c, v in rows.iloc[0].items()}
+    meta["overview"] = row
+    meta["overview_source"] = str(found)
+
+    def number(prefix: str) -> float | None:
+        for key, col in cols.items():
+            if key.startswith(prefix):
+                try:
+                    return float(row[str(col).strip()])
+                except (TypeError, ValueError):
+                    return None
+        return None
+
+    meta["cabin_set_point_c"] = number("targetcabintemperature")
+    meta["ambient_start_c"] = number("ambienttemperature(start)")
+    note_col = cols.get("note")
+    meta["note"] = row.get(str(note_col).strip()) if note_col is not None else None

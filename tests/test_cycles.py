@@ -262,7 +262,7 @@ BAD_CYCLES = [
     ("text_speed.csv", "time_s,speed_kmh\n0,0\n1,fast\n2,0\n", "speed_kmh", "fast"),
     ("text_time.csv", "time_s,speed_kmh\n0,0\n1s,5\n2,0\n", "time_s", "1s"),
     ("nan_speed.csv", "time_s,speed_kmh\n0,0\n1,nan\n2,0\n", "speed_kmh", "nan"),
-    ("blank_speed.csv", "time_s,speed_kmh\n0,0\n1,\n2,0\n", "speed_kmh", "nan"),
+    ("blank_speed.csv", "time_s,speed_kmh\n0,0\n1,\n2,0\n", "speed_kmh", "row 3"),
     ("inf_speed.csv", "time_s,speed_mps\n0,0\n1,inf\n2,0\n", "speed_mps", "inf"),
     ("nan_time.csv", "time_s,speed_kmh\n0,0\nNaN,5\n2,0\n", "time_s", "nan"),
     ("neg_speed.csv", "time_s,speed_kmh\n0,0\n1,-5\n2,0\n", "speed_kmh", "-5"),

@@ -147,10 +147,10 @@ def test_terminal_voltage_respects_cut_offs(case, v_min, v_max, rex, bev):
     n_s = v.battery.cells_series
     volts = r.channel("battery_voltage_v")[:-1]
     current = r.channel("battery_current_a")[:-1]
-    # 1e-5 V per cell: the limits are solved in closed form, but the traction cut-back
-    # keeps its fourth pass unchecked; where the map efficiency moves between passes a
-    # residual of about 1e-6 V per cell remains (found by hypothesis: 0.97e-6 V).
-    tol = 1e-5 * n_s
+    # 1e-6 V per cell: the limits are solved in closed form, and a traction cut-back that
+    # does not settle ends with no traction, so only round-off and the mean-speed
+    # correction of a step's power (a few 1e-12 relative) remain.
+    tol = 1e-6 * n_s
     loaded = current > 0.0
     assert np.all(volts[loaded] >= n_s * v_min - tol)
     charging = current < 0.0

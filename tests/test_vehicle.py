@@ -77,7 +77,7 @@ def test_rex_preset_is_the_papers_table1(rex):
 @pytest.mark.parametrize("name", [REX_PRESET, BEV_PRESET])
 def test_every_parameter_has_a_source(name):
     v = load_vehicle(name)
-    data = v.model_dump(exclude={"name", "description", "reference", "sources"})
+    data = v.model_dump(exclude={"name", "description", "reference", "sources", "calibration"})
     missing = []
     for leaf in _leaves(data):
         parts = leaf.split(".")

@@ -13,11 +13,13 @@ import math
 import os
 import sys
 import tempfile
+import warnings
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 from .errors import EvsimInputError
+from .io import MeasuredDataWarning
 
 
 def _float_arg(text: str, what: str) -> float:
@@ -106,23 +108,46 @@ def _jsonable(x: Any) -> Any:
     return x
 
 
-def _cmd_run(args: argparse.Namespace) -> int:
-    from .simulate import simulate
-    from .vehicle import load_vehicle
-
+def _vehicle_overrides(args: argparse.Namespace) -> dict[str, Any]:
     overrides = _parse_set(args.set or [])
     if args.coastdown_lbf:
         overrides.update(_parse_coastdown(args.coastdown_lbf))
     if args.test_mass_kg is not None:
         overrides["body.mass_kg"] = _float_arg(args.test_mass_kg, "--test-mass-kg")
-    vehicle = load_vehicle(args.vehicle, overrides or None)
+    return overrides
+
+
+def _vehicle_from_args(args: argparse.Namespace) -> Any:
+    from .vehicle import load_vehicle
+
+    overrides = _vehicle_overrides(args)
+    return load_vehicle(args.vehicle, overrides or None)
+
+
+def _conditions(args: argparse.Namespace) -> dict[str, Any]:
+    """The ambient / climate options shared by run, validate and calibrate."""
+    return {
+        "ambient_c": (_float_arg(args.ambient_c, "--ambient-c")
+                      if args.ambient_c is not None else None),
+        "cabin_setpoint_c": (_float_arg(args.cabin_setpoint_c, "--cabin-setpoint-c")
+                             if args.cabin_setpoint_c is not None else None),
+        "hvac": args.hvac,
+    }
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from .simulate import simulate
+
+    vehicle = _vehicle_from_args(args)
     dt = _float_arg(args.dt, "--dt")
     soc = _float_arg(args.soc_start, "--soc-start") if args.soc_start is not None else None
     aux_w = _float_arg(args.aux_power_w, "--aux-power-w")
+    cond = _conditions(args)
     if args.trace:
         _check_output(args.trace, "--trace")
     plot_fmt = _check_output(args.plot, "--plot", PLOT_FORMATS) if args.plot else ""
-    res = simulate(vehicle, args.cycle, dt_s=dt, aux=args.aux, soc_start=soc, aux_power_w=aux_w)
+    res = simulate(vehicle, args.cycle, dt_s=dt, aux=args.aux, soc_start=soc, aux_power_w=aux_w,
+                   **cond)
     outputs: list[tuple[str, Callable[[str], None]]] = []
     if args.trace:
         outputs.append((args.trace,
@@ -141,12 +166,118 @@ def _cmd_run(args: argparse.Namespace) -> int:
               f"({s['consumption_wh_per_km']:.1f} Wh/km)")
         print(f"  traction / regen    {s['traction_energy_wh']:10.1f} / "
               f"{s['regen_energy_wh']:.1f} Wh;  auxiliaries {s['aux_energy_wh']:.1f} Wh")
+        if s["cabin_setpoint_c"] is not None:
+            print(f"  climate control     {s['hvac_energy_wh']:10.1f} Wh  (set point "
+                  f"{s['cabin_setpoint_c']:g} degC)")
+        if s["wall_energy_wh"] is not None:
+            print(f"  from the wall       {s['wall_energy_wh']:10.1f} Wh  (charger "
+                  f"{s['charger_efficiency']:.3f})")
         print(f"  SoC                 {s['soc_start']:.4f} -> {s['soc_end']:.4f}")
         print(f"  max speed error     {s['max_speed_error_kmh']:10.2f} km/h")
         print("  where the energy went [Wh]:")
         for k, val in b.items():
             print(f"    {k:<24s}{val:10.1f}")
         print(f"  energy audit residual {s['energy_balance_residual_pct']:.2e} %")
+    return 0
+
+
+def _parse_phases(text: str | None) -> list[int] | None:
+    if text is None:
+        return None
+    out = []
+    for part in text.split(","):
+        part = part.strip()
+        try:
+            out.append(int(part))
+        except ValueError:
+            raise EvsimInputError("expected phase numbers like 1 or 1,2,3", field="--phases",
+                                  value=text) from None
+    return out
+
+
+def _sim_options(args: argparse.Namespace) -> Any:
+    from .validation import SimOptions
+
+    return SimOptions(dt_s=_float_arg(args.dt, "--dt"), phases=_parse_phases(args.phases),
+                      **_conditions(args))
+
+
+def _cmd_validate(args: argparse.Namespace) -> int:
+    from .validation import compare, format_table, load_trips, summarise
+
+    vehicle = _vehicle_from_args(args)
+    opts = _sim_options(args)
+    plot_dir = None
+    if args.plot_dir:
+        plot_dir = Path(args.plot_dir)
+        if plot_dir.exists() and not plot_dir.is_dir():
+            raise EvsimInputError("not a folder", source=args.plot_dir, field="--plot-dir")
+        parent = plot_dir.parent if str(plot_dir.parent) else Path(".")
+        if not parent.is_dir():
+            raise EvsimInputError("its parent folder does not exist", source=args.plot_dir,
+                                  field="--plot-dir")
+    trips = load_trips(args.files, opts.phases)
+    comps = compare(vehicle, trips, opts)
+    if plot_dir is not None:
+        plot_dir.mkdir(exist_ok=True)
+        names = _unique_stems([c.trip.name for c in comps])
+        _write_all_or_none([(str(plot_dir / f"{n}.png"), c.plot) for n, c in
+                            zip(names, comps, strict=True)])
+    if args.json:
+        out = {"vehicle": vehicle.name, "files": [c.row() for c in comps],
+               "summary": summarise(comps)}
+        print(json.dumps(_jsonable(out), indent=2))
+    else:
+        print(format_table(comps, f"{vehicle.name}: simulated against measured battery "
+                                  "energy"))
+    return 0
+
+
+def _unique_stems(names: list[str]) -> list[str]:
+    seen: dict[str, int] = {}
+    out = []
+    for n in names:
+        k = seen.get(n, 0)
+        seen[n] = k + 1
+        out.append(n if k == 0 else f"{n}-{k + 1}")
+    return out
+
+
+def _cmd_calibrate(args: argparse.Namespace) -> int:
+    from .calibration import calibrate, calibrated_vehicle_yaml, parse_params
+    from .validation import format_table, load_trips
+
+    params = parse_params(args.params)
+    base = _vehicle_from_args(args)
+    opts = _sim_options(args)
+    out_path = args.out or f"{base.name}-calibrated.yaml"
+    _check_output(out_path, "--out")
+    fit = load_trips(args.files, opts.phases)
+    holdout = load_trips(args.holdout or [], opts.phases)
+    res = calibrate(base, params, fit, holdout, opts)
+    text = calibrated_vehicle_yaml(res, args.vehicle, _vehicle_overrides(args),
+                                   [t.source for t in fit], [t.source for t in holdout])
+
+    def _write(p: str) -> None:
+        Path(p).write_text(text, encoding="utf-8")
+
+    _write_all_or_none([(out_path, _write)])
+    if args.json:
+        rep = res.report()
+        rep["output"] = out_path
+        print(json.dumps(_jsonable(rep), indent=2))
+        return 0
+    print(f"{base.name}: fitted {', '.join(p.name for p in res.params)} on {len(fit)} file(s)"
+          f" ({res.evaluations} evaluations; {res.message})")
+    for p, v0, v in zip(res.params, res.initial, res.values, strict=True):
+        print(f"  {p.name:<24s}{v0:>12.5g} -> {v:<12.5g} {p.unit:<3s} bounds "
+              f"[{p.bounds[0]:g}, {p.bounds[1]:g}]")
+    print(format_table(res.fit_before, "fit files, before:"))
+    print(format_table(res.fit_after, "fit files, after:"))
+    if holdout:
+        print(format_table(res.holdout_before, "held-out files, before:"))
+        print(format_table(res.holdout_after, "held-out files, after:"))
+    print(f"calibrated vehicle written to {out_path}")
     return 0
 
 
@@ -197,6 +328,31 @@ def _cmd_vehicles(args: argparse.Namespace) -> int:
     return 0
 
 
+def _add_vehicle_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--set", action="append", metavar="dotted.param=value",
+                   help="override a vehicle parameter (repeatable)")
+    p.add_argument("--coastdown-lbf", metavar="A,B,C",
+                   help="road load F = A + B v + C v^2 in lbf, lbf/mph, lbf/mph^2")
+    p.add_argument("--test-mass-kg", default=None, help="simulated vehicle mass, kg")
+
+
+def _add_condition_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--ambient-c", default=None,
+                   help="ambient temperature in degC (when the file has no ambient_c)")
+    p.add_argument("--cabin-setpoint-c", default=None,
+                   help="cabin set point in degC: switches the climate-control model on")
+    p.add_argument("--hvac", choices=("auto", "off"), default="auto",
+                   help="off: no modelled climate control (measured HVAC power given as "
+                   "aux_power_w)")
+
+
+def _add_measured_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--dt", default="0.1", help="time step in s (default 0.1)")
+    p.add_argument("--phases", default=None, metavar="N[,N...]",
+                   help="ANL D3 test phases to keep (default: all)")
+    _add_condition_options(p)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``evsim`` command."""
     from . import __version__
@@ -208,22 +364,47 @@ def build_parser() -> argparse.ArgumentParser:
 
     r = sub.add_parser("run", help="simulate a vehicle on a drive cycle")
     r.add_argument("--vehicle", default="bmw-i3-2014-rex", help="preset name or vehicle file")
-    r.add_argument("--cycle", required=True, help="shipped cycle name or cycle CSV file")
+    r.add_argument("--cycle", required=True,
+                   help="shipped cycle name, or a file: cycle/generic CSV, TUM, ANL D3, GPX")
     r.add_argument("--dt", default="0.1", help="time step in s (default 0.1)")
     r.add_argument("--aux", default="none",
                    help="none | case2 | comma-separated device names of the paper's Table 3")
     r.add_argument("--aux-power-w", default="0",
                    help="extra constant load drawn from the HV battery, W")
     r.add_argument("--soc-start", default=None, help="initial state of charge, 0..1")
-    r.add_argument("--set", action="append", metavar="dotted.param=value",
-                   help="override a vehicle parameter (repeatable)")
-    r.add_argument("--coastdown-lbf", metavar="A,B,C",
-                   help="road load F = A + B v + C v^2 in lbf, lbf/mph, lbf/mph^2")
-    r.add_argument("--test-mass-kg", default=None, help="simulated vehicle mass, kg")
+    _add_vehicle_options(r)
+    _add_condition_options(r)
     r.add_argument("--json", action="store_true", help="print the summary as JSON")
     r.add_argument("--trace", metavar="OUT.csv", help="write the time series as CSV")
     r.add_argument("--plot", metavar="OUT.png", help="write a plot of speed, power and SoC")
     r.set_defaults(func=_cmd_run)
+
+    va = sub.add_parser("validate", help="simulate measured trips or dyno tests and compare "
+                        "the battery energy with the measured one")
+    va.add_argument("files", nargs="+", metavar="FILE",
+                    help="measured files: TUM trip, ANL D3 test, generic CSV (optionally .gz)")
+    va.add_argument("--vehicle", default="bmw-i3-2014-bev", help="preset name or vehicle file")
+    _add_vehicle_options(va)
+    _add_measured_options(va)
+    va.add_argument("--json", action="store_true", help="print the comparison as JSON")
+    va.add_argument("--plot-dir", metavar="DIR",
+                    help="write an overlay plot (speed, battery power, SoC) per file here")
+    va.set_defaults(func=_cmd_validate)
+
+    ca = sub.add_parser("calibrate", help="fit vehicle parameters to measured files")
+    ca.add_argument("files", nargs="+", metavar="FILE", help="measured files to fit on")
+    ca.add_argument("--params", required=True, metavar="NAME,...",
+                    help="parameters to fit: base_load_w, rolling_scale, aero_scale, "
+                    "loss_scale, transmission_efficiency, mass_kg")
+    ca.add_argument("--holdout", nargs="+", metavar="FILE",
+                    help="measured files to report on, not fitted")
+    ca.add_argument("--vehicle", default="bmw-i3-2014-bev", help="preset name or vehicle file")
+    ca.add_argument("--out", metavar="OUT.yaml",
+                    help="calibrated vehicle file (default: <vehicle>-calibrated.yaml)")
+    _add_vehicle_options(ca)
+    _add_measured_options(ca)
+    ca.add_argument("--json", action="store_true", help="print the fit report as JSON")
+    ca.set_defaults(func=_cmd_calibrate)
 
     pp = sub.add_parser("paper", help="reproduce the paper's Tables 2, 4 and 5")
     pp.add_argument("--vehicle", default="bmw-i3-2014-rex")
@@ -246,7 +427,13 @@ def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        return int(args.func(args))
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", MeasuredDataWarning)
+            code = int(args.func(args))
+        for w in caught:
+            if issubclass(w.category, MeasuredDataWarning):
+                print(f"evsim: warning: {w.message}", file=sys.stderr)
+        return code
     except EvsimInputError as exc:
         print(f"evsim: error: {exc}", file=sys.stderr)
         return 1

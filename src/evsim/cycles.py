@@ -215,12 +215,16 @@ def _standard_cycle(key: str) -> Cycle:
 
 
 def load_cycle(name_or_path: str | Path | Cycle) -> Cycle:
-    """Load a shipped cycle by name (see :func:`list_cycles`) or a cycle CSV by path.
+    """Load a shipped cycle by name (see :func:`list_cycles`) or a file by path.
+
+    A file is read by :func:`evsim.io.read_trip`: a generic CSV (``time_s``, a speed
+    column, optional ``grade_pct`` or ``elevation_m``, ``aux_power_w``,
+    ``ambient_c``), a TUM trip, an ANL D3 test or a GPX track.
 
     Parameters
     ----------
     name_or_path : str, path or Cycle
-        ``"udds"``, ``"nedc"``, ... or the path of a CSV file.
+        ``"udds"``, ``"nedc"``, ... or the path of a file.
 
     Returns
     -------
@@ -241,4 +245,6 @@ def load_cycle(name_or_path: str | Path | Cycle) -> Cycle:
     if not p.is_file():
         raise EvsimInputError(f"unknown cycle: not a shipped cycle ({', '.join(STANDARD_CYCLES)})"
                               " nor a file", source=s, field="cycle")
-    return read_cycle_csv(p)
+    from .io import read_trip  # measured-data readers: generic CSV, TUM, ANL D3, GPX
+
+    return read_trip(p).to_cycle()

@@ -87,6 +87,7 @@ from .vehicle import (
     P_GEAR,
     P_KI,
     P_KP,
+    P_LOSS_SCALE,
     P_MASS,
     P_NOLOAD,
     P_NP,
@@ -132,8 +133,8 @@ N_ACC = len(ACCUMULATORS)
 
 # Per-step inputs (columns of the ``inputs`` array).
 INPUTS = ("speed_ref_mps", "grade_pct", "aux_extra_w", "air_density_kgpm3",
-          "resistance_factor")
-I_VREF, I_GRADE, I_AUX, I_RHO, I_RFAC = range(len(INPUTS))
+          "resistance_factor", "rolling_factor")
+I_VREF, I_GRADE, I_AUX, I_RHO, I_RFAC, I_ROLL = range(len(INPUTS))
 N_INPUTS = len(INPUTS)
 
 
@@ -148,13 +149,16 @@ def _map_efficiency(mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray, im_t
 
 @njit(cache=True)
 def _drive_power_w(mech_w: float, eta: float, speed_radps: float, no_load: bool,
-                   nl_w: np.ndarray, nl_loss: np.ndarray) -> float:
+                   nl_w: np.ndarray, nl_loss: np.ndarray, loss_scale: float) -> float:
     """DC power of the drive: the full map loss, or only the part above the no-load
-    loss when the road load already holds that (coast-down road load)."""
+    loss when the road load already holds that (coast-down road load); the loss
+    times ``loss_scale`` (1 unless calibrated)."""
     if no_load:
-        return load_dependent_electrical_power_w(mech_w, eta,
+        p_el = load_dependent_electrical_power_w(mech_w, eta,
                                                  interp1(nl_w, nl_loss, abs(speed_radps)))
-    return electrical_power_w(mech_w, eta)
+    else:
+        p_el = electrical_power_w(mech_w, eta)
+    return mech_w + loss_scale * (p_el - mech_w)
 
 
 @njit(cache=True)
@@ -180,8 +184,9 @@ def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
         Cell table: SoC grid [-] and columns OCV [V], R0 [ohm], R1 [ohm], C1 [F].
     inputs : numpy.ndarray
         Per-step inputs, ``inputs[k, I_*]`` (:data:`INPUTS`): reference speed [m/s],
-        grade [%], extra HV load [W], air density [kg/m^3] and the cell
-        resistance factor for the temperature [-].
+        grade [%], extra HV load [W], air density [kg/m^3], the cell
+        resistance factor for the temperature [-] and the rolling-resistance
+        factor for the temperature [-].
     aux_device_w : float
         Power of the switched-on devices of Table 3, P_Ac of eq 12 [W].
     dt_s, soc_start : float
@@ -203,6 +208,7 @@ def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
     x_bmax = max_braking_force_n(mass, p[P_PHI], g)
     aux_dev_hv_w = aux_power_demand_w(aux_device_w, p[P_ETA_DCDC], p[P_ETA_12V])
     no_load = p[P_NOLOAD] > 0.5
+    loss_scale = p[P_LOSS_SCALE]
 
     for j in range(N_ACC):
         acc[j] = 0.0
@@ -270,7 +276,8 @@ def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
         # mean speed is known.)
         if torque < 0.0:
             for _ in range(3):
-                p_el = _drive_power_w(torque * w_m, eta_mi, w_m, no_load, nl_w, nl_loss)
+                p_el = _drive_power_w(torque * w_m, eta_mi, w_m, no_load, nl_w, nl_loss,
+                                      loss_scale)
                 if p_el + p_aux >= p_min or p_el >= 0.0:
                     break
                 scale = min(max((p_min - p_aux) / p_el, 0.0), 1.0)
@@ -288,16 +295,17 @@ def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
         if p[P_COAST] > 0.5:
             # The C term is aerodynamic: it follows the air density (1 on a dynamometer).
             f_aero = p[P_CD_C] * v * v * inputs[k, I_RHO] / p[P_CD_RHO]
-            f_roll = coastdown_force_n(v, p[P_CD_A], p[P_CD_B], 0.0)
+            f_roll = coastdown_force_n(v, p[P_CD_A], p[P_CD_B], 0.0) * inputs[k, I_ROLL]
         else:
             crr = rolling_resistance_coefficient(v, p[P_CRR0], p[P_CRR_VS])
-            f_roll = rolling_resistance_n(crr, mass, g, angle)
+            f_roll = rolling_resistance_n(crr, mass, g, angle) * inputs[k, I_ROLL]
             f_aero = aerodynamic_drag_n(inputs[k, I_RHO], p[P_AREA], p[P_CD], v, p[P_WIND])
 
         # ---- transmission (eq 21), acceleration and the new speed. The power drawn
         # over the step follows the mean speed; if that exceeds the battery's limit the
-        # torque is cut back and the step solved again (the last pass is kept as is).
-        for it in range(4):
+        # torque is cut back and the step solved again (up to three times, then with
+        # no traction at all).
+        for it in range(5):
             f_t = tractive_force_n(torque, gear, eta_g, r) if torque > 0.0 else 0.0
             # At standstill rolling resistance is static: it holds the car, never pushes.
             static = v <= 0.0 and f_t - f_grade <= f_roll
@@ -314,16 +322,20 @@ def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
             v_avg = 0.5 * (v + v_next)
             w_avg = motor_speed_radps(v_avg, gear, r)
             p_mech = torque * w_avg
-            p_el = (_drive_power_w(p_mech, eta_mi, w_avg, no_load, nl_w, nl_loss)
+            p_el = (_drive_power_w(p_mech, eta_mi, w_avg, no_load, nl_w, nl_loss, loss_scale)
                     if torque != 0.0 else 0.0)
-            if (it < 3 and torque > 0.0 and p_el > 0.0
-                    and p_el + p_aux > p_max * (1.0 + 1e-12)):
+            over = torque > 0.0 and p_el > 0.0 and p_el + p_aux > p_max * (1.0 + 1e-12)
+            if not over or it == 4:
+                break
+            if it < 3:
                 torque = torque * max(p_max - p_aux, 0.0) / p_el
                 if torque > 0.0:
                     eta_mi = _map_efficiency(mm_t, mm_w, mm_eta, im_t, im_w, im_eta, torque,
                                              w_m)
             else:
-                break
+                # Scaling did not settle within the limit (the efficiency moves with the
+                # torque): no traction this step, so the battery limit always holds.
+                torque = 0.0
         f_fric = f_fric_eff
 
         # ---- battery (eq 13-18)

@@ -10,6 +10,7 @@ import numpy as np
 from . import kernel
 from .cycles import Cycle, load_cycle
 from .errors import EvsimInputError
+from .physics.dynamics import rolling_temperature_factor
 from .physics.environment import air_density_kgpm3, barometric_pressure_pa
 from .physics.hvac import hvac_power_trace_w
 from .results import Result
@@ -73,7 +74,8 @@ def hvac_trace_w(vehicle: Vehicle, ambient_c: np.ndarray, dt_s: float,
     hvac_power_trace_w(np.ascontiguousarray(ambient_c, dtype=np.float64), float(setpoint_c),
                        cabin0, float(dt_s), h.ua_w_per_k, h.heat_capacity_j_per_k, h.solar_w,
                        h.occupant_w, h.control_time_constant_s, h.heater_max_w, h.heater_cop,
-                       h.cooler_max_w, h.cooler_cop, h.blower_w, power, cabin)
+                       h.cooler_max_w, h.cooler_cop, h.blower_w, h.loop_heat_capacity_j_per_k,
+                       h.core_ua_w_per_k, h.loop_max_c, h.loop_time_constant_s, power, cabin)
     return power, cabin
 
 
@@ -170,6 +172,12 @@ def simulate(
     else:  # the vehicle's own air density; a dynamometer applies its road load as set
         inputs[:, kernel.I_RHO] = (rl.coastdown.reference_air_density_kgpm3 if coast
                                    else v.environment.air_density_kgpm3)
+    # Tyres roll harder in the cold (ISO 28580), on the road: a dynamometer applies
+    # its road load as set.
+    inputs[:, kernel.I_ROLL] = 1.0
+    if ambient_given and not c.dynamometer:
+        inputs[:, kernel.I_ROLL] = rolling_temperature_factor(
+            amb, rl.rolling_temperature_coefficient_per_k, rl.reference_temperature_c)
     # The cell takes the ambient temperature (no thermal model of the pack).
     inputs[:, kernel.I_RFAC] = (cv.resistance_factor_at(amb) if ambient_given
                                 else cv.resistance_factor_at(v.battery.reference_temperature_c))

@@ -66,6 +66,11 @@ class RoadLoad(_Section):
     rolling_base_coefficient: Annotated[float, Field(ge=0.0, le=0.1)] = 0.01
     rolling_speed_scale_mps: Annotated[float, Field(gt=0.0)] = 100.0
     coastdown: Coastdown | None = None
+    #: Tyre temperature coefficient K_t of ISO 28580 [1/K]; applied on the road when
+    #: an ambient temperature is known (0 = no temperature effect).
+    rolling_temperature_coefficient_per_k: Annotated[float, Field(ge=0.0, le=0.02)] = 0.0
+    #: Temperature the rolling resistance figures hold at [degC].
+    reference_temperature_c: Annotated[float, Field(ge=-40.0, le=60.0)] = 20.0
 
     @model_validator(mode="after")
     def _coastdown_given(self) -> RoadLoad:
@@ -104,6 +109,8 @@ class Motor(_Section):
     #: Drive loss at zero torque against speed (``speed_rpm, loss_w``); needed when a
     #: coast-down road load already holds it.
     no_load_loss_table: str | None = None
+    #: Multiplier of the drive's map loss (1 = the maps as they are); for calibration.
+    loss_scale: Annotated[float, Field(ge=0.0, le=5.0)] = 1.0
 
 
 class Regen(_Section):
@@ -189,6 +196,10 @@ class Hvac(_Section):
     cooler_max_w: Annotated[float, Field(ge=0.0, le=20_000.0)]
     cooler_cop: Annotated[float, Field(gt=0.0, le=6.0)]
     blower_w: Annotated[float, Field(ge=0.0, le=2000.0)] = 0.0
+    loop_heat_capacity_j_per_k: Annotated[float, Field(gt=0.0, le=1e6)] = 23_000.0
+    core_ua_w_per_k: Annotated[float, Field(gt=0.0, le=5000.0)] = 100.0
+    loop_max_c: Annotated[float, Field(ge=20.0, le=120.0)] = 85.0
+    loop_time_constant_s: Annotated[float, Field(gt=0.0, le=1e4)] = 60.0
     #: Cabin temperature at the start [degC]; None = the ambient (a soaked car).
     cabin_start_c: Annotated[float, Field(ge=-60.0, le=80.0)] | None = None
 
@@ -235,6 +246,8 @@ class Vehicle(_Section):
     hvac: Hvac | None = None
     charger: Charger | None = None
     sources: dict[str, str] = {}
+    #: What ``evsim calibrate`` fitted, on which files, and how well (empty if not calibrated).
+    calibration: dict[str, Any] = {}
 
     _base_dir: Path = PrivateAttr(default=Path("."))
     _origin: str = PrivateAttr(default="")
@@ -534,7 +547,8 @@ P_ETA_12V = 34
 P_NOLOAD = 35  # 1.0 = the road load holds the drive's no-load loss
 P_BASE_AUX = 36
 P_CD_RHO = 37  # air density the coast-down C term holds
-N_PARAMS = 38
+P_LOSS_SCALE = 38  # multiplier of the drive (machine + inverter) loss
+N_PARAMS = 39
 
 
 def _compile(v: Vehicle) -> CompiledVehicle:
@@ -582,6 +596,7 @@ def _compile(v: Vehicle) -> CompiledVehicle:
     p[P_ETA_DCDC] = v.auxiliaries.dcdc_efficiency
     p[P_ETA_12V] = v.auxiliaries.lv_battery_efficiency
     p[P_BASE_AUX] = v.auxiliaries.base_load_w
+    p[P_LOSS_SCALE] = v.motor.loss_scale
     mm = _cached(read_efficiency_map, v.resolve(v.motor.efficiency_map))
     im = _cached(read_efficiency_map, v.resolve(v.motor.inverter_efficiency_map))
     soc, table = _cached(read_cell_table, v.resolve(v.battery.cell_table))

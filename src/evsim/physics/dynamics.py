@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 LBF_TO_N = 4.4482216152605
@@ -165,3 +166,33 @@ def coastdown_si_from_lbf(a_lbf: float, b_lbf_per_mph: float,
     return (a_lbf * LBF_TO_N,
             b_lbf_per_mph * LBF_TO_N / MPH_TO_MPS,
             c_lbf_per_mph2 * LBF_TO_N / MPH_TO_MPS**2)
+
+
+def rolling_temperature_factor(ambient_c: float | np.ndarray, coefficient_per_k: float,
+                               reference_c: float) -> float | np.ndarray:
+    """Rolling resistance at an ambient temperature relative to a reference (not in the paper).
+
+    The tyre-test temperature correction of ISO 28580 (clause 10.2),
+    ``F_ref = F_t * [1 + K_t (t - t_ref)]``, solved for the force at ``t``:
+    ``F_t / F_ref = 1 / (1 + K_t (t - t_ref))``, with ``K_t = 0.008 /K`` for
+    passenger-car tyres. A cold tyre rolls harder: +19 % at 0 degC against 20 degC.
+    The correction is held at its value for -20 degC below that (the denominator
+    stays positive for any coefficient ISO 28580 gives).
+
+    Parameters
+    ----------
+    ambient_c : float or numpy.ndarray
+        Ambient temperature [degC].
+    coefficient_per_k : float
+        K_t [1/K].
+    reference_c : float
+        Temperature the road-load figures hold at [degC].
+
+    Returns
+    -------
+    float or numpy.ndarray
+        Multiplier of the rolling resistance [-].
+    """
+    t = np.maximum(np.asarray(ambient_c, dtype=np.float64), -20.0)
+    out = 1.0 / (1.0 + coefficient_per_k * (t - reference_c))
+    return float(out) if np.ndim(out) == 0 else out

@@ -22,6 +22,8 @@ road_load:
   model: paper
   rolling_base_coefficient: 0.01
   rolling_speed_scale_mps: 100.0
+  rolling_temperature_coefficient_per_k: 0.008
+  reference_temperature_c: 20.0
 
 environment:
   air_density_kgpm3: 1.2
@@ -41,6 +43,7 @@ motor:
   efficiency_map: ../components/i3_motor_efficiency.csv
   inverter_efficiency_map: ../components/i3_inverter_efficiency.csv
   no_load_loss_table: ../components/i3_drive_no_load_loss.csv
+  loss_scale: 1.0
 
 regen:
   max_power_at_wheels_w: 55000.0
@@ -111,6 +114,10 @@ hvac:
   cooler_max_w: 4000.0
   cooler_cop: 2.0
   blower_w: 150.0
+  loop_heat_capacity_j_per_k: 23000.0
+  core_ua_w_per_k: 100.0
+  loop_max_c: 85.0
+  loop_time_constant_s: 60.0
   cabin_start_c: null
 
 charger:
@@ -132,6 +139,8 @@ sources:
   body.wheel_radius_m: "paper Table 1 (175/70 R19 tyre radius)"
   body.adhesion_coefficient: "paper section 2.2.2 (phi ~ 0.8, dry or wet asphalt)"
   road_load: "paper eq 24, 25 and 28: C_RR = 0.01*(1 + V/100), V in m/s as the paper defines V"
+  road_load.rolling_temperature_coefficient_per_k: "ISO 28580 clause 10.2, K_t = 0.008 /K for passenger-car (C1) tyres; used on the road when an ambient temperature is known"
+  road_load.reference_temperature_c: "SAE J2263 / J1263 coast-down results are corrected to 20 degC; the paper's eq 24 gives no temperature"
   environment.air_density_kgpm3: "dry air at 20 degC and 101.325 kPa (ideal gas, 287.05 J/(kg K)): 1.204 kg/m3; the paper gives no value"
   environment.gravity_mps2: "standard gravity 9.80665 m/s2, rounded"
   environment.wind_speed_mps: "dynamometer tests have no wind (paper section 3.1)"
@@ -144,6 +153,7 @@ sources:
   motor.max_speed_rpm: "paper Table 1 (0-11 400 rpm)"
   motor.efficiency_map: "data/components/DATA.md: built from the SUMO MMPEVEM BMW i3 loss map (Koch et al. 2021), scaled to the paper's Figure 2 peak"
   motor.inverter_efficiency_map: "data/components/DATA.md: as the motor map, inverter share of the loss"
+  motor.loss_scale: "evsim choice: the maps as built (1.0); evsim calibrate may fit it to measured data"
   motor.no_load_loss_table: "data/components/DATA.md: zero-torque row of the same SUMO MMPEVEM loss map with the same scaling; used only with a coast-down road load"
   regen.max_power_at_wheels_w: "paper section 2.2.2 (55 kW at the wheels)"
   regen.speed_off_kmh: "paper section 2.2.2, Figure 6 (u1 = 10 km/h)"
@@ -176,6 +186,10 @@ sources:
   hvac.cooler_max_w: "evsim estimate: 4 kW cooling capacity, typical of a compact car's electric A/C compressor"
   hvac.cooler_cop: "evsim estimate: COP ~2 for an R134a vehicle A/C at 25-35 degC ambient"
   hvac.blower_w: "evsim estimate: cabin blower at an automatic low level, ~150 W drawn through the DC/DC converter"
+  hvac.loop_heat_capacity_j_per_k: "evsim estimate: ~4 L of water-glycol (4.3 kg x 3.6 kJ/(kg K)) plus ~8 kg of heater, heater core and pipes (~7 kJ/K)"
+  hvac.core_ua_w_per_k: "evsim estimate: a heater core that gives ~6.5 kW with the loop at 85 degC and the cabin air at 20 degC"
+  hvac.loop_max_c: "the TUM i3 logs' requested coolant temperature at full heating, 85 degC"
+  hvac.loop_time_constant_s: "evsim choice: the heater brings the loop to its target within about a minute, power permitting"
   hvac.cabin_start_c: "evsim choice: a soaked car starts with the cabin at ambient"
   charger.efficiency_by_ambient_c: "Argonne D3 BMW i3 (2014) recharges after the day's tests: DC energy used / AC wall energy = 18564/21053 at 22 degC, 18834/21538 at 35, 18025/20737 at 4, 17635/20527 at -4, 16626/20128 at -17 degC"
   auxiliaries.devices_w: "paper Table 3"

@@ -1,0 +1,270 @@
+"""Calibration: fit named vehicle parameters to measured drives, within physical bounds.
+
+A user's step, kept apart from the shipped presets: it changes nothing in them.
+The fit minimises the sum of squared relative battery-energy errors over the
+files given (each file weighs the same, short or long) with a bounded
+trust-region least-squares solver (:func:`scipy.optimize.least_squares`).
+Held-out files are simulated with the fitted vehicle and reported beside the
+files it was fitted on. The calibrated vehicle is written as a small file that
+``extends`` the vehicle it started from and records what was fitted, on which
+files and how well.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from .errors import EvsimInputError
+from .io import Trip
+from .validation import Comparison, SimOptions, compare, summarise
+from .vehicle import Vehicle, list_presets
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """A parameter ``evsim calibrate`` can fit.
+
+    ``apply(base, x)`` gives the dotted-path overrides that set it to ``x`` on
+    the base vehicle; ``initial(base)`` is its value there.
+    """
+
+    name: str
+    description: str
+    unit: str
+    bounds: tuple[float, float]
+    initial: Callable[[Vehicle], float]
+    apply: Callable[[Vehicle, float], dict[str, Any]]
+
+
+def _coast(v: Vehicle) -> bool:
+    return v.road_load.model == "coastdown" and v.road_load.coastdown is not None
+
+
+def _rolling(v: Vehicle, x: float) -> dict[str, Any]:
+    if _coast(v):
+        cd = v.road_load.coastdown
+        assert cd is not None
+        return {"road_load.coastdown.a_lbf": cd.a_lbf * x,
+                "road_load.coastdown.b_lbf_per_mph": cd.b_lbf_per_mph * x}
+    return {"road_load.rolling_base_coefficient": v.road_load.rolling_base_coefficient * x}
+
+
+def _aero(v: Vehicle, x: float) -> dict[str, Any]:
+    if _coast(v):
+        cd = v.road_load.coastdown
+        assert cd is not None
+        return {"road_load.coastdown.c_lbf_per_mph2": cd.c_lbf_per_mph2 * x}
+    return {"body.drag_coefficient": v.body.drag_coefficient * x}
+
+
+PARAMETERS: dict[str, Parameter] = {p.name: p for p in (
+    Parameter("base_load_w", "always-on load on the HV battery (auxiliaries.base_load_w)", "W",
+              (0.0, 3000.0), lambda v: v.auxiliaries.base_load_w,
+              lambda v, x: {"auxiliaries.base_load_w": x}),
+    Parameter("rolling_scale", "factor on rolling resistance (coast-down A and B, or the "
+              "paper's C_RR)", "-", (0.5, 2.0), lambda v: 1.0, _rolling),
+    Parameter("aero_scale", "factor on aerodynamic drag (coast-down C, or C_d)", "-",
+              (0.5, 2.0), lambda v: 1.0, _aero),
+    Parameter("loss_scale", "factor on the drive's machine + inverter loss (motor.loss_scale)",
+              "-", (0.2, 3.0), lambda v: v.motor.loss_scale,
+              lambda v, x: {"motor.loss_scale": x}),
+    Parameter("transmission_efficiency", "gearbox efficiency eta_G (transmission.efficiency)",
+              "-", (0.80, 1.0), lambda v: v.transmission.efficiency,
+              lambda v, x: {"transmission.efficiency": x}),
+    Parameter("mass_kg", "vehicle mass (body.mass_kg)", "kg", (500.0, 5000.0),
+              lambda v: v.body.mass_kg, lambda v, x: {"body.mass_kg": x}),
+)}
+
+
+def parse_params(text: str) -> list[Parameter]:
+    """``"base_load_w,rolling_scale"`` -> the parameters, checked against :data:`PARAMETERS`."""
+    names = [n.strip() for n in text.split(",") if n.strip()]
+    if not names:
+        raise EvsimInputError("name at least one parameter", field="--params", value=text)
+    out = []
+    for n in names:
+        if n not in PARAMETERS:
+            raise EvsimInputError(f"unknown parameter (known: {', '.join(PARAMETERS)})",
+                                  field="--params", value=n)
+        if PARAMETERS[n] in out:
+            raise EvsimInputError("parameter named twice", field="--params", value=n)
+        out.append(PARAMETERS[n])
+    return out
+
+
+def overrides_for(base: Vehicle, params: Sequence[Parameter], x: Sequence[float]) -> dict:
+    """All dotted-path overrides that set ``params`` to ``x`` on ``base``."""
+    o: dict[str, Any] = {}
+    for p, xi in zip(params, x, strict=True):
+        o.update(p.apply(base, float(xi)))
+    return o
+
+
+@dataclass
+class CalibrationResult:
+    """Outcome of :func:`calibrate`."""
+
+    base: Vehicle
+    vehicle: Vehicle
+    params: list[Parameter]
+    values: list[float]
+    initial: list[float]
+    fit_before: list[Comparison]
+    fit_after: list[Comparison]
+    holdout_before: list[Comparison]
+    holdout_after: list[Comparison]
+    evaluations: int
+    converged: bool
+    message: str
+
+    def report(self) -> dict[str, Any]:
+        """The figures of ``evsim calibrate --json``."""
+        def rows(cs: list[Comparison]) -> list[dict[str, Any]]:
+            return [{k: c.row()[k] for k in ("file", "distance_km", "measured_battery_energy_wh",
+                                             "simulated_battery_energy_wh", "error_pct")}
+                    for c in cs]
+
+        return {
+            "vehicle": self.base.name,
+            "parameters": {p.name: {"initial": i, "fitted": v, "unit": p.unit,
+                                    "bounds": list(p.bounds),
+                                    "at_bound": bool(np.isclose(v, p.bounds[0])
+                                                     or np.isclose(v, p.bounds[1]))}
+                           for p, v, i in zip(self.params, self.values, self.initial,
+                                              strict=True)},
+            "fit": {"before": summarise(self.fit_before), "after": summarise(self.fit_after),
+                    "files": rows(self.fit_after)},
+            "holdout": {"before": summarise(self.holdout_before),
+                        "after": summarise(self.holdout_after),
+                        "files": rows(self.holdout_after)},
+            "evaluations": self.evaluations,
+            "converged": self.converged,
+            "message": self.message,
+        }
+
+
+def calibrate(base: Vehicle, params: Sequence[Parameter], fit: Sequence[Trip],
+              holdout: Sequence[Trip] = (), opts: SimOptions | None = None) -> CalibrationResult:
+    """Fit ``params`` of ``base`` to the measured battery energy of the ``fit`` trips.
+
+    Parameters
+    ----------
+    base : Vehicle
+        The starting vehicle (with any command-line overrides already applied).
+    params : sequence of Parameter
+        What to fit (:data:`PARAMETERS`).
+    fit, holdout : sequence of Trip
+        Files to fit on, and files only to report on.
+    opts : SimOptions, optional
+        How the trips are simulated.
+
+    Returns
+    -------
+    CalibrationResult
+    """
+    from scipy.optimize import least_squares
+
+    if not fit:
+        raise EvsimInputError("no files to fit on", field="FILE")
+    opts = opts or SimOptions()
+    params = list(params)
+    x0 = np.array([p.initial(base) for p in params], dtype=np.float64)
+    lo = np.array([p.bounds[0] for p in params])
+    hi = np.array([p.bounds[1] for p in params])
+    x0 = np.clip(x0, lo, hi)
+    measured = np.array([t.measured_battery_energy_wh for t in fit], dtype=np.float64)
+    scale = np.maximum(np.abs(measured), 1.0)
+    n_eval = 0
+
+    def residuals(x: np.ndarray) -> np.ndarray:
+        nonlocal n_eval
+        n_eval += 1
+        v = base.with_overrides(overrides_for(base, params, x))
+        sim = np.array([c.simulated_wh for c in compare(v, fit, opts)])
+        return (sim - measured) / scale
+
+    sol = least_squares(residuals, x0, bounds=(lo, hi), x_scale=np.maximum(np.abs(x0), 1e-3),
+                        diff_step=1e-3, xtol=1e-6, ftol=1e-8, max_nfev=200)
+    values = [float(x) for x in sol.x]
+    fitted = base.with_overrides(overrides_for(base, params, values))
+    return CalibrationResult(
+        base=base, vehicle=fitted, params=params, values=values,
+        initial=[float(x) for x in x0],
+        fit_before=compare(base, fit, opts), fit_after=compare(fitted, fit, opts),
+        holdout_before=compare(base, holdout, opts) if holdout else [],
+        holdout_after=compare(fitted, holdout, opts) if holdout else [],
+        evaluations=n_eval, converged=bool(sol.success), message=str(sol.message))
+
+
+def _nest(overrides: dict[str, Any]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for path, value in overrides.items():
+        node = out
+        keys = path.split(".")
+        for k in keys[:-1]:
+            node = node.setdefault(k, {})
+        node[keys[-1]] = value
+    return out
+
+
+def calibrated_vehicle_yaml(res: CalibrationResult, base_ref: str,
+                            base_overrides: dict[str, Any], fit_files: Sequence[str],
+                            holdout_files: Sequence[str]) -> str:
+    """The calibrated vehicle as a YAML text that ``extends`` the starting vehicle.
+
+    Parameters
+    ----------
+    res : CalibrationResult
+    base_ref : str
+        The starting vehicle as the user named it (a preset name or a file path).
+    base_overrides : dict
+        Overrides the user gave on the command line (kept in the new file).
+    fit_files, holdout_files : sequence of str
+        The files fitted on and held out.
+    """
+    ref = base_ref if base_ref in list_presets() else str(Path(base_ref).resolve())
+    fitted = overrides_for(res.base, res.params, res.values)
+    all_over = {**base_overrides, **fitted}
+    data: dict[str, Any] = {"extends": ref, "name": f"{res.base.name}-calibrated",
+                            "description": (f"{res.base.name} calibrated by evsim calibrate on "
+                                            f"{len(fit_files)} measured file(s): "
+                                            + ", ".join(p.name for p in res.params)),
+                            "reference": res.base.reference}
+    data.update(_nest(all_over))
+    today = _dt.date.today().isoformat()
+    sources = dict(res.base.sources)
+    for path in base_overrides:
+        sources[path] = "set on the evsim calibrate command line"
+    for p in res.params:
+        for path in p.apply(res.base, 1.0):
+            sources[path] = (f"evsim calibrate ({today}): {p.name} fitted on "
+                             + ", ".join(Path(f).name for f in fit_files))
+    data["sources"] = sources
+    rep = res.report()
+    data["calibration"] = {
+        "date": today,
+        "parameters": {k: {"initial": v["initial"], "fitted": v["fitted"], "unit": v["unit"],
+                           "bounds": v["bounds"]} for k, v in rep["parameters"].items()},
+        "fit_files": [str(f) for f in fit_files],
+        "holdout_files": [str(f) for f in holdout_files],
+        "fit_error_pct": {"before": _short(rep["fit"]["before"]),
+                          "after": _short(rep["fit"]["after"])},
+        "holdout_error_pct": {"before": _short(rep["holdout"]["before"]),
+                              "after": _short(rep["holdout"]["after"])},
+        "converged": rep["converged"],
+    }
+    header = ("# Calibrated by evsim calibrate: the parameters under 'calibration' were fitted\n"
+              "# to the measured battery energy of the files listed there.\n")
+    return header + yaml.safe_dump(data, sort_keys=False, allow_unicode=True)
+
+
+def _short(stats: dict[str, Any]) -> dict[str, Any]:
+    keys = ("n", "mean_error_pct", "mean_abs_error_pct", "worst_error_pct")
+    return {k: stats[k] for k in keys if k in stats}

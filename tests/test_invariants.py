@@ -52,6 +52,10 @@ inputs = st.fixed_dictionaries({
     "aux_power_w": st.floats(0.0, 5000.0),
     "mass_kg": st.floats(900.0, 2500.0),
     "preset": st.sampled_from(["rex", "bev"]),
+    # Road conditions: an ambient temperature changes the air density, the tyres' rolling
+    # resistance and the cell resistance; a set point adds the climate-control load.
+    "ambient_c": st.one_of(st.none(), st.floats(-30.0, 45.0)),
+    "cabin_setpoint_c": st.one_of(st.none(), st.floats(16.0, 28.0)),
 })
 
 
@@ -59,7 +63,9 @@ def _run(case, rex, bev):
     base = rex if case["preset"] == "rex" else bev
     v = base.with_overrides({"body.mass_kg": case["mass_kg"]})
     return evsim.simulate(v, case["cycle"], dt_s=case["dt_s"], soc_start=case["soc_start"],
-                          aux_power_w=case["aux_power_w"], aux="case2")
+                          aux_power_w=case["aux_power_w"], aux="case2",
+                          ambient_c=case.get("ambient_c"),
+                          cabin_setpoint_c=case.get("cabin_setpoint_c"))
 
 
 @SETTINGS

@@ -10,6 +10,8 @@ R0 = 0.5 mOhm, R1 = 0.7 mOhm, C1 = 45 000 F (tau = R1*C1 = 31.5 s), window
 
 import math
 
+import numpy as np
+
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
@@ -262,3 +264,33 @@ def test_charge_limited_currents_at_and_beyond_bounds():
     # SoC outside 0..1 is treated as the bound, never as a reversed current
     assert charge_limited_currents_a(1.2, 60.0, 0.95, 1.0)[1] == 0.0
     assert charge_limited_currents_a(-0.1, 60.0, 0.95, 1.0)[0] == 0.0
+
+
+def test_resistance_temperature_factor_piecewise_arrhenius():
+    from evsim.physics.battery import resistance_temperature_factor
+
+    t = np.array([5.0, 15.0, 25.0, 35.0])
+    f = np.array([2.0, 1.3, 1.0, 0.8])
+    # At the table points: the table.
+    assert resistance_temperature_factor(t, t, f) == pytest.approx(f, rel=1e-12)
+    # Between 15 and 25 degC, ln f is linear in 1/T. At 20 degC (293.15 K):
+    # w = (1/293.15 - 1/298.15) / (1/288.15 - 1/298.15) = 0.491472, f = 1.3**w = 1.137627.
+    assert resistance_temperature_factor(20.0, t, f) == pytest.approx(1.137627, rel=1e-6)
+    # Below 5 degC the 5-15 degC activation energy carries on. At -15 degC (258.15 K):
+    # slope = ln(2/1.3) / (1/278.15 - 1/288.15) = 3452.6 K;
+    # f = 2 * exp(3452.68 * (1/258.15 - 1/278.15)) = 5.2322.
+    assert resistance_temperature_factor(-15.0, t, f) == pytest.approx(5.2322, rel=1e-4)
+    # Above 35 degC, the 25-35 degC segment: falling further.
+    assert resistance_temperature_factor(45.0, t, f) < 0.8
+
+
+def test_preset_cell_resistance_rises_in_the_cold():
+    import evsim
+
+    cv = evsim.load_vehicle("bmw-i3-2014-bev").compile()
+    # Normalised at the cell table's 25 degC; the Samsung data at 50 % SoC give
+    # 2.301/1.147 = 2.0 at 5 degC, so the SoC-mean factor is of that size (+-15 %).
+    assert float(cv.resistance_factor_at(25.0)) == pytest.approx(1.0, abs=1e-12)
+    assert float(cv.resistance_factor_at(5.0)) == pytest.approx(2.0, rel=0.15)
+    f = cv.resistance_factor_at(np.array([-20.0, -10.0, 0.0, 10.0, 20.0, 30.0, 40.0]))
+    assert np.all(np.diff(f) < 0.0)

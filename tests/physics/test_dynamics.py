@@ -201,3 +201,16 @@ def test_coastdown_force_uses_speed_magnitude():
     assert coastdown_force_n(4.0, 10.0, 2.0, 0.5) == 26.0  # exact: small integers
     assert coastdown_force_n(-4.0, 10.0, 2.0, 0.5) == 26.0
     assert coastdown_force_n(0.0, 10.0, 2.0, 0.5) == 10.0
+
+
+def test_rolling_temperature_factor_iso_28580():
+    from evsim.physics.dynamics import rolling_temperature_factor
+
+    # F_t/F_ref = 1/(1 + K (t - t_ref)), K = 0.008/K, t_ref = 20 degC:
+    # at 0 degC 1/(1 - 0.16) = 1.19048; at 30 degC 1/1.08 = 0.92593; at 20 degC 1.
+    assert rolling_temperature_factor(0.0, 0.008, 20.0) == pytest.approx(1.19048, rel=1e-5)
+    assert rolling_temperature_factor(30.0, 0.008, 20.0) == pytest.approx(0.92593, rel=1e-5)
+    assert rolling_temperature_factor(20.0, 0.008, 20.0) == 1.0
+    # Held below -20 degC: 1/(1 - 0.32) = 1.47059.
+    assert rolling_temperature_factor(-40.0, 0.008, 20.0) == pytest.approx(1.47059, rel=1e-5)
+    assert rolling_temperature_factor(-5.0, 0.0, 20.0) == 1.0

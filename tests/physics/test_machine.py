@@ -105,3 +105,20 @@ def test_property_losses_are_never_negative(p_mech, eta):
     # Both motoring and generating: the DC side sees at least the shaft power
     # (more drawn, less returned), i.e. the machine never creates energy.
     assert electrical_power_w(p_mech, eta) >= p_mech
+
+
+def test_load_dependent_power_subtracts_the_no_load_loss():
+    from evsim.physics.machine import load_dependent_electrical_power_w
+
+    # Motoring 10 kW at eta 0.8: the map says 12.5 kW, a loss of 2.5 kW. With 1.5 kW of
+    # that already in the coast-down road load, 10 + (2.5 - 1.5) = 11 kW is drawn.
+    assert load_dependent_electrical_power_w(10_000.0, 0.8, 1500.0) == pytest.approx(11_000.0)
+    # Generating 10 kW at eta 0.8: the map gives 8 kW back, a loss of 2 kW; with 1.5 kW
+    # of it in the road load, 10 - (2 - 1.5) = 9.5 kW comes back.
+    assert load_dependent_electrical_power_w(-10_000.0, 0.8, 1500.0) == \
+        pytest.approx(-9500.0)
+    # A no-load loss larger than the map's loss at the point: never less than lossless.
+    assert load_dependent_electrical_power_w(1000.0, 0.9, 5000.0) == pytest.approx(1000.0)
+    assert load_dependent_electrical_power_w(-1000.0, 0.9, 5000.0) == pytest.approx(-1000.0)
+    # No no-load loss: the map's power, as eq 11's electrical side.
+    assert load_dependent_electrical_power_w(10_000.0, 0.8, 0.0) == pytest.approx(12_500.0)

@@ -1,0 +1,139 @@
+"""Ambient conditions, climate control, base load, charger and the coast-down's no-load loss,
+through :func:`evsim.simulate`.
+
+Expected values come from the parameter files and the equations written out here, not from
+running evsim.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import evsim
+from evsim import EvsimInputError
+from evsim.cycles import Cycle
+
+MPH = 0.44704
+
+
+def _cruise(speed_mps: float, seconds: float = 600.0, *, dyno: bool = False) -> Cycle:
+    """Accelerate gently to a speed and hold it."""
+    t = np.array([0.0, 60.0, 60.0 + seconds])
+    return Cycle("cruise", t, np.array([0.0, speed_mps, speed_mps]), dynamometer=dyno)
+
+
+def _steady(res: evsim.Result, name: str) -> float:
+    """Median of a channel over the held part of :func:`_cruise`."""
+    x = res.channel(name)
+    return float(np.median(x[res.time_s > 120.0][:-1]))
+
+
+@pytest.fixture(scope="module")
+def bev() -> evsim.Vehicle:
+    return evsim.load_vehicle("bmw-i3-2014-bev")
+
+
+def test_coastdown_aero_follows_air_density_on_the_road_not_on_the_dyno(bev):
+    v = 70 * MPH
+    c_n = 0.01626 * 4.4482216152605 / MPH**2  # C in N/(m/s)^2
+    road = evsim.simulate(bev, _cruise(v), ambient_c=-17.0)
+    dyno = evsim.simulate(bev, _cruise(v, dyno=True), ambient_c=-17.0)
+    # Road: C v^2 rho/rho_ref, rho = 101325/(287.05 * 256.15) = 1.3780, rho_ref 1.167.
+    # The held speed is within the driver's 0.1 % of 70 mph, so 0.5 % on the force.
+    assert _steady(road, "aero_force_n") == pytest.approx(c_n * v * v * 1.3780 / 1.167,
+                                                          rel=5e-3)
+    # Dyno: the road load as set, C v^2.
+    assert _steady(dyno, "aero_force_n") == pytest.approx(c_n * v * v, rel=5e-3)
+
+
+def test_rolling_resistance_follows_temperature_on_the_road(bev):
+    v = 50 / 3.6
+    a_n, b_n = 22.9 * 4.4482216152605, 0.346 * 4.4482216152605 / MPH
+    cold = evsim.simulate(bev, _cruise(v), ambient_c=0.0)
+    # ISO 28580: (A + B v) / (1 + 0.008 (0 - 20)) = (A + B v) * 1.19048.
+    assert _steady(cold, "rolling_force_n") == pytest.approx((a_n + b_n * v) / 0.84, rel=5e-3)
+    plain = evsim.simulate(bev, _cruise(v))  # no ambient given: the road load as published
+    assert _steady(plain, "rolling_force_n") == pytest.approx(a_n + b_n * v, rel=5e-3)
+
+
+def test_no_load_loss_is_not_counted_twice(bev):
+    v = 70 * MPH
+    with_credit = evsim.simulate(bev, _cruise(v, dyno=True))
+    off = bev.with_overrides({"road_load.coastdown.includes_drive_no_load_loss": False})
+    without = evsim.simulate(off, _cruise(v, dyno=True))
+    # The difference is the drive's no-load loss at the motor speed, from the shipped
+    # table: n = v / r * G * 30/pi.
+    rpm = v / bev.body.wheel_radius_m * bev.transmission.gear_ratio * 30.0 / math.pi
+    table = pd.read_csv(bev.resolve(bev.motor.no_load_loss_table))
+    l0 = float(np.interp(rpm, table["speed_rpm"], table["loss_w"]))
+    diff = _steady(without, "motor_elec_power_w") - _steady(with_credit, "motor_elec_power_w")
+    # The map loss at this point exceeds l0, so all of it is credited; 1 % for the
+    # driver's small speed ripple.
+    assert diff == pytest.approx(l0, rel=0.01)
+    assert l0 > 1000.0  # the map's zero-torque loss at ~9000 rpm is kilowatts
+
+
+def test_base_load_is_drawn_from_the_hv_battery(bev):
+    r = evsim.simulate(bev, _cruise(10.0, 60.0))
+    assert np.all(r.channel("aux_power_w")[:-1] == pytest.approx(250.0))
+    assert r.summary["base_load_w"] == 250.0
+    rex = evsim.simulate("bmw-i3-2014-rex", _cruise(10.0, 60.0))
+    assert np.all(rex.channel("aux_power_w")[:-1] == 0.0)  # the paper's case 1
+
+
+def test_climate_control_adds_its_load_and_reports_it(bev):
+    c = _cruise(15.0, 1200.0)
+    off = evsim.simulate(bev, c, ambient_c=-7.0)
+    on = evsim.simulate(bev, c, ambient_c=-7.0, cabin_setpoint_c=22.0)
+    hv = on.summary["hvac_energy_wh"]
+    assert off.summary["hvac_energy_wh"] == 0.0
+    # The extra auxiliary energy is the HVAC energy (same steps, same rule).
+    extra = on.summary["aux_energy_wh"] - off.summary["aux_energy_wh"]
+    assert extra == pytest.approx(hv, rel=1e-9)
+    # 21 minutes at -7 degC with a 22 degC set point: at least the steady loss
+    # UA * 29 K = 90 * 29 = 2610 W for the time (913 Wh), at most the heater's
+    # 5.5 kW + blower (1978 Wh).
+    hours = on.time_s[-1] / 3600.0
+    assert 2610.0 * hours < hv < (5500.0 + 150.0) * hours
+    assert on.summary["cabin_setpoint_c"] == 22.0
+    off_forced = evsim.simulate(bev, c, ambient_c=-7.0, cabin_setpoint_c=22.0, hvac="off")
+    assert off_forced.summary["hvac_energy_wh"] == 0.0
+
+
+def test_wall_energy_uses_the_charger_at_the_ambient(bev):
+    r = evsim.simulate(bev, "udds", ambient_c=4.0)
+    s = r.summary
+    # 4 degC: the table's 0.8692.
+    assert s["charger_efficiency"] == pytest.approx(0.8692)
+    assert s["wall_energy_wh"] == pytest.approx(s["battery_energy_wh"] / 0.8692)
+    # No ambient given: the vehicle's 20 degC, between 4 (0.8692) and 22 degC (0.8818):
+    # 0.8692 + (20 - 4)/18 * 0.0126 = 0.8804.
+    assert evsim.simulate(bev, "udds").summary["charger_efficiency"] == \
+        pytest.approx(0.8804, abs=1e-4)
+
+
+@pytest.mark.parametrize(("kwargs", "field"), [
+    ({"ambient_c": -80.0}, "ambient_c"),
+    ({"ambient_c": float("nan")}, "ambient_c"),
+    ({"cabin_setpoint_c": 50.0}, "cabin_setpoint_c"),
+    ({"hvac": "maybe"}, "hvac"),
+])
+def test_bad_conditions_are_rejected(bev, kwargs, field):
+    with pytest.raises(EvsimInputError) as info:
+        evsim.simulate(bev, "udds", **kwargs)
+    assert info.value.field == field
+
+
+def test_set_point_needs_a_climate_model(bev):
+    data = bev.model_dump()
+    data["hvac"] = None
+    from evsim.vehicle import Vehicle
+
+    bare = Vehicle.model_validate(data)
+    with pytest.raises(EvsimInputError) as info:
+        evsim.simulate(bare, _cruise(10.0, 60.0), cabin_setpoint_c=21.0)
+    assert info.value.field == "hvac"

@@ -11,7 +11,6 @@ R0 = 0.5 mOhm, R1 = 0.7 mOhm, C1 = 45 000 F (tau = R1*C1 = 31.5 s), window
 import math
 
 import numpy as np
-
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st

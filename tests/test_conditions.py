@@ -8,6 +8,8 @@ running evsim.
 from __future__ import annotations
 
 import math
+import warnings
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -137,3 +139,25 @@ def test_set_point_needs_a_climate_model(bev):
     with pytest.raises(EvsimInputError) as info:
         evsim.simulate(bare, _cruise(10.0, 60.0), cabin_setpoint_c=21.0)
     assert info.value.field == "hvac"
+
+
+def test_measured_climate_power_is_replaced_by_the_model_not_added(bev):
+    trip_file = (Path(__file__).resolve().parents[1] / "data" / "measured" /
+                 "tum_bmw_i3_trips" / "TripA04.csv.gz")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the file's data-quality notes, if any
+        cyc = evsim.load_cycle(trip_file)
+    assert cyc.aux_is_climate and cyc.aux_power_w is not None
+    hours = cyc.duration_s / 3600.0
+    # Model off: measured climate power + base load + the blower the HV channels leave out.
+    # The kernel integrates 0.1 s rectangles of the interpolated 10 Hz trace, the
+    # measurement's trapezoid differs from it by the last step only (< 0.1 %).
+    off = evsim.simulate(bev, cyc)
+    measured_wh = float(np.trapezoid(cyc.aux_power_w, cyc.time_s)) / 3600.0
+    expected = measured_wh + (250.0 + 150.0) * hours
+    assert off.summary["aux_energy_wh"] == pytest.approx(expected, rel=1e-3)
+    # Model on: the model's energy (blower included) + base load, the measurement dropped.
+    on = evsim.simulate(bev, cyc, cabin_setpoint_c=22.0)
+    assert on.summary["aux_energy_wh"] == pytest.approx(
+        on.summary["hvac_energy_wh"] + 250.0 * hours, rel=1e-3)
+

@@ -232,7 +232,9 @@ def calibrated_vehicle_yaml(res: CalibrationResult, base_ref: str,
     ref = base_ref if base_ref in list_presets() else str(Path(base_ref).resolve())
     fitted = overrides_for(res.base, res.params, res.values)
     all_over = {**base_overrides, **fitted}
-    data: dict[str, Any] = {"extends": ref, "name": f"{res.base.name}-calibrated",
+    name = res.base.name if res.base.name.endswith("-calibrated") else (
+        f"{res.base.name}-calibrated")
+    data: dict[str, Any] = {"extends": ref, "name": name,
                             "description": (f"{res.base.name} calibrated by evsim calibrate on "
                                             f"{len(fit_files)} measured file(s): "
                                             + ", ".join(p.name for p in res.params)),
@@ -252,14 +254,16 @@ def calibrated_vehicle_yaml(res: CalibrationResult, base_ref: str,
         "date": today,
         "parameters": {k: {"initial": v["initial"], "fitted": v["fitted"], "unit": v["unit"],
                            "bounds": v["bounds"]} for k, v in rep["parameters"].items()},
-        "fit_files": [str(f) for f in fit_files],
-        "holdout_files": [str(f) for f in holdout_files],
+        "fit_files": [str(Path(f).resolve()) for f in fit_files],
+        "holdout_files": [str(Path(f).resolve()) for f in holdout_files],
         "fit_error_pct": {"before": _short(rep["fit"]["before"]),
                           "after": _short(rep["fit"]["after"])},
         "holdout_error_pct": {"before": _short(rep["holdout"]["before"]),
                               "after": _short(rep["holdout"]["after"])},
         "converged": rep["converged"],
     }
+    if res.base.calibration:  # a calibrated vehicle calibrated again: keep its history
+        data["calibration"]["previous"] = res.base.calibration
     header = ("# Calibrated by evsim calibrate: the parameters under 'calibration' were fitted\n"
               "# to the measured battery energy of the files listed there.\n")
     return header + yaml.safe_dump(data, sort_keys=False, allow_unicode=True)

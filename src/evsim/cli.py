@@ -11,6 +11,7 @@ import argparse
 import json
 import math
 import os
+import shutil
 import sys
 import tempfile
 import warnings
@@ -219,10 +220,17 @@ def _cmd_validate(args: argparse.Namespace) -> int:
     trips = load_trips(args.files, opts.phases)
     comps = compare(vehicle, trips, opts)
     if plot_dir is not None:
+        created = not plot_dir.exists()
         plot_dir.mkdir(exist_ok=True)
         names = _unique_stems([c.trip.name for c in comps])
-        _write_all_or_none([(str(plot_dir / f"{n}.png"), c.plot) for n, c in
-                            zip(names, comps, strict=True)])
+        try:
+            _write_all_or_none([(str(plot_dir / f"{n}.png"),
+                                 lambda p, c=c: c.plot(p, fmt="png"))
+                                for n, c in zip(names, comps, strict=True)])
+        except BaseException:
+            if created:
+                shutil.rmtree(plot_dir, ignore_errors=True)
+            raise
     if args.json:
         out = {"vehicle": vehicle.name, "files": [c.row() for c in comps],
                "summary": summarise(comps)}
@@ -397,7 +405,7 @@ def build_parser() -> argparse.ArgumentParser:
                     help="parameters to fit: base_load_w, rolling_scale, aero_scale, "
                     "loss_scale, transmission_efficiency, mass_kg")
     ca.add_argument("--holdout", nargs="+", metavar="FILE",
-                    help="measured files to report on, not fitted")
+                    help="measured files to report on, not fitted (give it after the files to fit)")
     ca.add_argument("--vehicle", default="bmw-i3-2014-bev", help="preset name or vehicle file")
     ca.add_argument("--out", metavar="OUT.yaml",
                     help="calibrated vehicle file (default: <vehicle>-calibrated.yaml)")

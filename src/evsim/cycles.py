@@ -76,6 +76,10 @@ class Cycle:
     dynamometer : bool
         Driven on a chassis dynamometer: the road load is the dyno's setting, so
         it does not follow the air density of the test cell.
+    aux_is_climate : bool
+        ``aux_power_w`` is the measured power of the climate system's HV parts
+        (heater, compressor), as in the TUM logs: the climate model replaces it
+        when on, and the blower (12 V, not in such channels) is added when off.
     """
 
     name: str
@@ -87,6 +91,7 @@ class Cycle:
     aux_power_w: np.ndarray | None = None
     ambient_c: np.ndarray | None = None
     dynamometer: bool = False
+    aux_is_climate: bool = False
 
     @property
     def duration_s(self) -> float:

@@ -107,7 +107,9 @@ def simulate(
         Initial state of charge, 0..1; the vehicle's ``battery.soc_start`` if None.
     aux_power_w : float, default 0
         A further constant electrical load drawn directly from the HV battery [W]
-        (added to the cycle's own ``aux_power_w`` trace, if it has one).
+        (added to the cycle's own ``aux_power_w`` trace, if it has one). When the
+        cycle's trace is measured climate power (``cycle.aux_is_climate``), the
+        climate model replaces it if on, and the blower is added if off.
     ambient_c : float, optional
         Ambient temperature [degC] when the cycle has no ``ambient_c`` trace. With
         an ambient temperature (here or in the cycle), the air density follows it
@@ -158,7 +160,17 @@ def simulate(
     inputs = kernel.allocate_inputs(t.size)
     inputs[:, kernel.I_VREF] = vref
     inputs[:, kernel.I_GRADE] = grade
-    inputs[:, kernel.I_AUX] = float(aux_power_w) + c.resample_series(dt_s, c.aux_power_w, 0.0)
+    # Measured climate power (cycle.aux_is_climate): the model replaces it when on;
+    # when off, the blower it leaves out (12 V) is added.
+    measured_aux = c.aux_power_w
+    blower_w = 0.0
+    if c.aux_is_climate and measured_aux is not None:
+        if setpoint is not None:
+            measured_aux = None
+        elif v.hvac is not None:
+            blower_w = v.hvac.blower_w
+    inputs[:, kernel.I_AUX] = (float(aux_power_w) + blower_w
+                               + c.resample_series(dt_s, measured_aux, 0.0))
 
     # Ambient: the cycle's trace, else the argument, else the vehicle's default.
     ambient_given = c.ambient_c is not None or ambient_c is not None
@@ -198,6 +210,9 @@ def simulate(
         "air_density_kgpm3": float(np.mean(inputs[:, kernel.I_RHO])),
         "charger_efficiency": (v.charger.efficiency(amb_mean) if v.charger is not None
                                else None),
+        "climate_blower_w": blower_w,
+        "measured_climate_replaced": bool(c.aux_is_climate and c.aux_power_w is not None
+                                          and setpoint is not None),
     }
     return Result(vehicle=v, cycle=c, dt_s=float(dt_s), time_s=t, data=out, acc=acc,
                   aux_devices=devices, aux_device_power_w=device_w,

@@ -153,32 +153,14 @@ def load_trips(files: Iterable[str | Path], phases: Sequence[int] | None = None)
     return trips
 
 
-def climate_blower_w(vehicle: Vehicle, trip: Trip, opts: SimOptions) -> float:
-    """Blower load to add to a trip's measured climate power [W].
-
-    Measured heating and air-conditioning channels (the TUM logs' heater and
-    compressor powers) cover the high-voltage parts of the climate system; its
-    blower runs on the 12 V net and is not in them. When a trip brings measured
-    climate power and the climate model is not on, the vehicle's
-    ``hvac.blower_w`` is added for the whole trip.
-    """
-    model_on = opts.hvac != "off" and (
-        opts.cabin_setpoint_c is not None
-        or (vehicle.hvac is not None and vehicle.hvac.setpoint_c is not None))
-    if trip.aux_power_w is None or model_on or vehicle.hvac is None:
-        return 0.0
-    return vehicle.hvac.blower_w
-
-
 def simulate_trip(vehicle: Vehicle, trip: Trip, opts: SimOptions) -> Result:
-    """Simulate a measured trip: its speed, grade, ambient and measured extra load
-    (plus the blower, :func:`climate_blower_w`), from its measured initial state of
-    charge."""
+    """Simulate a measured trip: its speed, grade, ambient and measured extra load, from
+    its measured initial state of charge (measured climate power: see
+    :func:`evsim.simulate`)."""
     soc0 = None
     if trip.soc is not None:
         soc0 = float(np.clip(trip.soc[0], 0.0, 1.0))
     return simulate(vehicle, trip.to_cycle(), dt_s=opts.dt_s, soc_start=soc0,
-                    aux_power_w=climate_blower_w(vehicle, trip, opts),
                     ambient_c=opts.ambient_c, cabin_setpoint_c=opts.cabin_setpoint_c,
                     hvac=opts.hvac)
 

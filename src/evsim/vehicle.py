@@ -421,7 +421,8 @@ def _deep_merge(base: dict, top: dict) -> dict:
     """``top`` laid over ``base``; nested mappings merge, other values replace."""
     out = dict(base)
     for k, v in top.items():
-        if isinstance(v, dict) and isinstance(out.get(k), dict) and k not in ("case2",):
+        if isinstance(v, dict) and isinstance(out.get(k), dict) and k not in ("case2",
+                                                                              "calibration"):
             out[k] = _deep_merge(out[k], v)
         else:
             out[k] = v

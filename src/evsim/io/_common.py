@@ -143,7 +143,8 @@ def read_table(text: str, src: str, sep: str) -> Table:
     try:
         frame = pd.read_csv(io.StringIO(text), sep=sep, header=None, skiprows=h + 1,
                             names=list(range(len(header))), skip_blank_lines=False,
-                            index_col=False, low_memory=False)
+                            index_col=False, low_memory=False, keep_default_na=False,
+                            na_values=[""])
     except pd.errors.EmptyDataError:
         frame = pd.DataFrame(columns=list(range(len(header))))
     except (pd.errors.ParserError, ValueError) as exc:
@@ -161,10 +162,17 @@ def read_table(text: str, src: str, sep: str) -> Table:
     return table
 
 
+#: Cell texts read as a missing value (the cell's text is kept for error messages).
+_MISSING_WORDS = ("nan", "na", "n/a", "null", "none", "")
+
+
 def _as_float(raw: pd.Series) -> tuple[np.ndarray, np.ndarray]:
     """(values, text_bad): values as float with NaN for blanks; where a cell held text."""
     vals = np.array(pd.to_numeric(raw, errors="coerce"), dtype=np.float64)  # a copy
     missing = np.asarray(raw.isna())
+    if not pd.api.types.is_numeric_dtype(raw):  # text cells: "NaN", "NA", "null" are missing
+        words = raw.astype(str).str.strip().str.lower()
+        missing = missing | np.asarray(words.isin(_MISSING_WORDS))
     text_bad = ~np.isfinite(vals) & ~missing
     return vals, text_bad
 

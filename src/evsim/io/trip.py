@@ -194,4 +194,5 @@ class Trip:
         return Cycle(name=self.name, time_s=_copy(self.time_s), speed_mps=_copy(self.speed_mps),
                      grade_pct=_copy(grade), source=self.source, title=title,
                      aux_power_w=_copy(self.aux_power_w), ambient_c=_copy(self.ambient_c),
-                     dynamometer=self.format == "anl_d3")
+                     dynamometer=self.format == "anl_d3",
+                     aux_is_climate=bool(self.meta.get("aux_is_climate", False)))

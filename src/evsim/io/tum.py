@@ -249,6 +249,9 @@ def parse_tum(raw: bytes, src: str, *, heating: str = "auto") -> Trip:
                     "filled by interpolation; speed, distance and energy there are not measured")
 
     _overview(Path(src), name, meta)
+    # The extra load is the climate system's (heater + compressor): a climate model
+    # replaces it rather than adds to it (evsim.validation.simulate_trip).
+    meta["aux_is_climate"] = aux is not None
     soc = channels["soc"] / 100.0 if channels["soc"] is not None else None
     return Trip(name=name, source=src, format="tum", time_s=t, speed_mps=v,
                 elevation_m=channels["elevation"], aux_power_w=aux,

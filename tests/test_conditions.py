@@ -161,3 +161,23 @@ def test_measured_climate_power_is_replaced_by_the_model_not_added(bev):
     assert on.summary["aux_energy_wh"] == pytest.approx(
         on.summary["hvac_energy_wh"] + 250.0 * hours, rel=1e-3)
 
+
+
+def test_measured_battery_temperature_sets_the_cell_resistance(bev):
+    from dataclasses import replace
+
+    base = _cruise(25.0, 300.0)
+    n = base.time_s.size
+    volts = {}
+    for temp in (35.0, 25.0, 5.0, -10.0):
+        c = replace(base, battery_temp_c=np.full(n, temp))
+        r = evsim.simulate(bev, c, ambient_c=25.0)
+        volts[temp] = _steady(r, "battery_voltage_v")
+    # Under the same load a colder cell (higher resistance) sags further; the ambient
+    # (25 degC) is the same in every run, so only the battery temperature acts.
+    assert volts[35.0] > volts[25.0] > volts[5.0] > volts[-10.0]
+    # By hand: 90 km/h takes ~14 kW, ~38 A at ~370 V; R0 + R1 ~ 1.1 mOhm per cell at 25 degC
+    # (the cell table near 90 % SoC), 96 in series: I R ~ 4.0 V. At 5 degC the resistance
+    # is about twice that (data/components), so about 4 V more sag. The bracket 2..8 V
+    # allows for the rough power and resistance figures.
+    assert 2.0 < volts[25.0] - volts[5.0] < 8.0

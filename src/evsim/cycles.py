@@ -80,6 +80,9 @@ class Cycle:
         ``aux_power_w`` is the measured power of the climate system's HV parts
         (heater, compressor), as in the TUM logs: the climate model replaces it
         when on, and the blower (12 V, not in such channels) is added when off.
+    battery_temp_c : numpy.ndarray or None
+        Measured battery temperature [degC]: the cell resistance follows it instead
+        of the ambient.
     """
 
     name: str
@@ -92,6 +95,7 @@ class Cycle:
     ambient_c: np.ndarray | None = None
     dynamometer: bool = False
     aux_is_climate: bool = False
+    battery_temp_c: np.ndarray | None = None
 
     @property
     def duration_s(self) -> float:

@@ -190,9 +190,15 @@ def simulate(
     if ambient_given and not c.dynamometer:
         inputs[:, kernel.I_ROLL] = rolling_temperature_factor(
             amb, rl.rolling_temperature_coefficient_per_k, rl.reference_temperature_c)
-    # The cell takes the ambient temperature (no thermal model of the pack).
-    inputs[:, kernel.I_RFAC] = (cv.resistance_factor_at(amb) if ambient_given
-                                else cv.resistance_factor_at(v.battery.reference_temperature_c))
+    # The cell takes the measured battery temperature, else the ambient (there is no
+    # thermal model of the pack).
+    if c.battery_temp_c is not None:
+        inputs[:, kernel.I_RFAC] = cv.resistance_factor_at(
+            c.resample_series(dt_s, c.battery_temp_c, 0.0))
+    elif ambient_given:
+        inputs[:, kernel.I_RFAC] = cv.resistance_factor_at(amb)
+    else:
+        inputs[:, kernel.I_RFAC] = cv.resistance_factor_at(v.battery.reference_temperature_c)
     hvac_w = None
     if setpoint is not None:
         hvac_w, _ = hvac_trace_w(v, amb, dt_s, setpoint)

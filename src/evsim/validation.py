@@ -100,6 +100,8 @@ class Comparison:
             "measured_soc_end": None if t.soc is None else float(t.soc[-1]),
             "simulated_soc_end": float(r.channel("soc")[-1]),
             "ambient_c": amb if amb is not None else r.conditions.get("ambient_c"),
+            "mass_kg": r.vehicle.body.mass_kg,
+            "extra_payload_kg": t.meta.get("extra_payload_kg"),
             "measured_aux_energy_wh": (None if t.aux_power_w is None else
                                        float(np.trapezoid(t.aux_power_w, t.time_s) / 3600.0)),
             "hvac_energy_wh": r.hvac_energy_wh,
@@ -156,10 +158,14 @@ def load_trips(files: Iterable[str | Path], phases: Sequence[int] | None = None)
 def simulate_trip(vehicle: Vehicle, trip: Trip, opts: SimOptions) -> Result:
     """Simulate a measured trip: its speed, grade, ambient and measured extra load, from
     its measured initial state of charge (measured climate power: see
-    :func:`evsim.simulate`)."""
+    :func:`evsim.simulate`), with any extra payload its notes state
+    (``meta["extra_payload_kg"]``) added to the vehicle's mass."""
     soc0 = None
     if trip.soc is not None:
         soc0 = float(np.clip(trip.soc[0], 0.0, 1.0))
+    payload = trip.meta.get("extra_payload_kg")
+    if payload:  # a payload the trip's notes state rides on top of the vehicle's mass
+        vehicle = vehicle.with_overrides({"body.mass_kg": vehicle.body.mass_kg + payload})
     return simulate(vehicle, trip.to_cycle(), dt_s=opts.dt_s, soc_start=soc0,
                     ambient_c=opts.ambient_c, cabin_setpoint_c=opts.cabin_setpoint_c,
                     hvac=opts.hvac)

@@ -294,6 +294,37 @@ def test_overview_plain_csv_found(write_tum, tmp_path):
     assert trip.meta["ambient_start_c"] == -3.5
     assert trip.meta["note"] == "extra payload 80 kg"
     assert trip.meta["overview"]["Date"] == "2020-01-02"
+    assert trip.meta["extra_payload_kg"] == 80.0
+
+
+@pytest.mark.parametrize(("note", "kg"), [
+    ("extra payload 80 kg", 80.0), ("Payload: 160kg", 160.0), ("60 KG additional load", 60.0),
+    ("additional weight 120,5 kg", 120.5), ("Sunday -> little traffic", None), (None, None),
+    ("two people, 75 kg and 85 kg", None),  # two masses: not guessed
+    ("0 kg", None),
+])
+def test_payload_from_note(note, kg):
+    from evsim.io.tum import payload_from_note
+
+    assert payload_from_note(note) == kg
+
+
+def test_validate_adds_the_stated_payload(write_tum, tmp_path):
+    from evsim import load_vehicle
+    from evsim.validation import Comparison, SimOptions, simulate_trip
+
+    rows = [[round(0.1 * i, 1), min(3.6 * 0.1 * i, 50.0), 500, 400.0, -10.0, 80.0, 0.0, 0.0,
+             20.0, 25.0] for i in range(600)]
+    p = write_tum("TripQ08.csv", BASE_HEADER, rows, folder="w")
+    (tmp_path / "w" / "Overview.csv").write_text(
+        "Trip,Note\nTripQ08,extra payload 150 kg\n", encoding="utf-8")
+    v = load_vehicle("bmw-i3-2014-bev")
+    trip = read_tum(p)
+    res = simulate_trip(v, trip, SimOptions())
+    row = Comparison(trip, res).row()
+    # The preset's 1417.5 kg plus the note's 150 kg.
+    assert row["mass_kg"] == pytest.approx(1567.5)
+    assert row["extra_payload_kg"] == 150.0
 
 
 def test_gzipped_synthetic_file(write_tum):

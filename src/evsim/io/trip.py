@@ -195,4 +195,5 @@ class Trip:
                      grade_pct=_copy(grade), source=self.source, title=title,
                      aux_power_w=_copy(self.aux_power_w), ambient_c=_copy(self.ambient_c),
                      dynamometer=self.format == "anl_d3",
-                     aux_is_climate=bool(self.meta.get("aux_is_climate", False)))
+                     aux_is_climate=bool(self.meta.get("aux_is_climate", False)),
+                     battery_temp_c=_copy(self.battery_temp_c))

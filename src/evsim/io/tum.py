@@ -58,13 +58,15 @@ warning; the data are left as published.
 
 Overview: when ``Overview.csv`` (or ``Overview.csv.gz``) sits in the same folder, its row
 for the trip goes into ``meta["overview"]``, with ``meta["cabin_set_point_c"]`` ("Target
-Cabin Temperature"), ``meta["ambient_start_c"]`` and ``meta["note"]``. It is optional; a
-problem reading it is recorded in ``meta["overview_error"]`` only.
+Cabin Temperature"), ``meta["ambient_start_c"]``, ``meta["note"]`` and
+``meta["extra_payload_kg"]`` (a mass the note states, see :func:`payload_from_note`). It is
+optional; a problem reading it is recorded in ``meta["overview_error"]`` only.
 """
 
 from __future__ import annotations
 
 import io
+import re
 import warnings
 from pathlib import Path
 from typing import Any
@@ -374,3 +376,20 @@ def _overview(path: Path, name: str, meta: dict[str, Any]) -> None:
     meta["ambient_start_c"] = number("ambienttemperature(start)")
     note_col = cols.get("note")
     meta["note"] = row.get(str(note_col).strip()) if note_col is not None else None
+    meta["extra_payload_kg"] = payload_from_note(meta["note"])
+
+
+def payload_from_note(note: str | None) -> float | None:
+    """Extra payload a trip's overview note states, as in "160 kg extra payload" [kg].
+
+    The dataset notes some winter trips carried 60-160 kg of extra payload. A mass in
+    kg in the note is taken as that payload; a note with several masses, or none,
+    gives None (nothing is assumed).
+    """
+    if not note:
+        return None
+    found = re.findall(r"(\d+(?:[.,]\d+)?)\s*kg\b", note, flags=re.IGNORECASE)
+    if len(found) != 1:
+        return None
+    value = float(found[0].replace(",", "."))
+    return value if 0.0 < value <= 2000.0 else None

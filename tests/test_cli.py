@@ -269,7 +269,18 @@ def test_version_and_missing_subcommand(capsys):
     assert "evsim 0.1.0" in capsys.readouterr().out
     with pytest.raises(SystemExit) as info:
         cli.main([])
-    assert info.value.code == 2  # argparse's usage error
+    assert info.value.code == 1  # a usage error is bad input like any other
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "evsim: error:" in err
+
+
+def test_usage_errors_are_one_line_exit_1(run_cli, one_line_error):
+    proc = run_cli("validate", "x.csv", "--hvac", "sometimes")
+    assert proc.returncode == 1
+    one_line_error(proc.stderr, "--hvac", "sometimes")
+    proc = run_cli("run")  # --cycle missing
+    assert proc.returncode == 1
+    one_line_error(proc.stderr, "--cycle")
 
 
 # --------------------------------------------------------------------------- bad input (subprocess)

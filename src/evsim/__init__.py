@@ -11,6 +11,7 @@ consumption modelling and estimation - A case study", Int J Energy Res 45
 
 from .cycles import Cycle, list_cycles, load_cycle
 from .errors import EvsimInputError
+from .io import Trip, read_trip
 from .results import Result
 from .simulate import simulate
 from .vehicle import Vehicle, list_presets, load_vehicle
@@ -19,11 +20,13 @@ __all__ = [
     "Cycle",
     "EvsimInputError",
     "Result",
+    "Trip",
     "Vehicle",
     "list_cycles",
     "list_presets",
     "load_cycle",
     "load_vehicle",
+    "read_trip",
     "simulate",
 ]
 __version__ = "0.1.0"

@@ -361,12 +361,20 @@ def _add_measured_options(p: argparse.ArgumentParser) -> None:
     _add_condition_options(p)
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with evsim's error contract: one line on stderr, exit code 1."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        print(f"{self.prog}: error: {message} (see {self.prog} --help)", file=sys.stderr)
+        sys.exit(1)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``evsim`` command."""
     from . import __version__
 
-    p = argparse.ArgumentParser(prog="evsim", description="Forward-looking EV energy "
-                                "simulation (Miri, Fotouhi & Ewin 2021).")
+    p = _Parser(prog="evsim", description="Forward-looking EV energy "
+                "simulation (Miri, Fotouhi & Ewin 2021).")
     p.add_argument("--version", action="version", version=f"evsim {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
 

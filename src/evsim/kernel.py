@@ -325,16 +325,33 @@ def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
             p_el = (_drive_power_w(p_mech, eta_mi, w_avg, no_load, nl_w, nl_loss, loss_scale)
                     if torque != 0.0 else 0.0)
             over = torque > 0.0 and p_el > 0.0 and p_el + p_aux > p_max * (1.0 + 1e-12)
-            if not over or it == 4:
+            # Regeneration is checked again at the step's mean speed, which can ask a
+            # little more of the battery than the start of the step did.
+            under = (torque < 0.0 and p_el < 0.0
+                     and p_el + p_aux < p_min - 1e-12 * max(abs(p_min), 1.0))
+            if not (over or under) or it == 4:
                 break
-            if it < 3:
+            if over and it < 3:
                 torque = torque * max(p_max - p_aux, 0.0) / p_el
                 if torque > 0.0:
                     eta_mi = _map_efficiency(mm_t, mm_w, mm_eta, im_t, im_w, im_eta, torque,
                                              w_m)
-            else:
+            elif over:
                 # Scaling did not settle within the limit (the efficiency moves with the
                 # torque): no traction this step, so the battery limit always holds.
+                torque = 0.0
+            elif it < 3:
+                scale = min(max((p_min - p_aux) / p_el, 0.0), 1.0)
+                moved = f_regen * (1.0 - scale)
+                f_regen -= moved
+                f_fric += moved
+                torque = -regen_motor_torque_nm(f_regen, r, gear, eta_g)
+                if torque < 0.0:
+                    eta_mi = _map_efficiency(mm_t, mm_w, mm_eta, im_t, im_w, im_eta, torque,
+                                             w_m)
+            else:
+                f_fric += f_regen  # the friction brake takes all of it
+                f_regen = 0.0
                 torque = 0.0
         f_fric = f_fric_eff
 

@@ -50,6 +50,7 @@ def bench_in_process(repeat: int) -> None:
     inputs[:, kernel.I_RHO] = v.environment.air_density_kgpm3
     inputs[:, kernel.I_RFAC] = 1.0
     inputs[:, kernel.I_ROLL] = 1.0
+    inputs[:, kernel.I_ON] = 1.0
     ktimes = []
     for _ in range(repeat):
         t0 = time.perf_counter()

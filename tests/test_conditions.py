@@ -181,3 +181,42 @@ def test_measured_battery_temperature_sets_the_cell_resistance(bev):
     # is about twice that (data/components), so about 4 V more sag. The bracket 2..8 V
     # allows for the rough power and resistance figures.
     assert 2.0 < volts[25.0] - volts[5.0] < 8.0
+
+
+def test_parked_soak_draws_no_base_load(bev, tmp_path):
+    from evsim.io import parked_mask, read_trip
+
+    # A drive, a 300 s soak with the car switched off (0 W measured), a second drive.
+    t = np.arange(0.0, 900.0, 1.0)
+    v = np.where((t < 300) | (t >= 600), 10.0 * np.sin(np.pi * (t % 300) / 300.0), 0.0)
+    v = np.clip(v, 0.0, None)
+    p = np.where((t >= 300) & (t < 600), 0.0, 3000.0)
+    f = tmp_path / "soak.csv"
+    pd.DataFrame({"time_s": t, "speed_mps": v, "battery_power_w": p}).to_csv(f, index=False)
+    trip = read_trip(f)
+    mask = parked_mask(trip.time_s, trip.speed_mps, trip.battery_power_w)
+    # The standstill runs from where the sine returns to 0 (t = 300) to t = 599: all parked.
+    assert mask is not None and mask[(t >= 300) & (t < 600)].all() and not mask[t < 299].any()
+    parked = evsim.simulate(bev, trip.to_cycle())
+    from dataclasses import replace
+
+    awake = evsim.simulate(bev, replace(trip.to_cycle(), parked=None))
+    # The 250 W base load is not drawn over the ~300 s soak: 250 * 300 / 3600 = 20.8 Wh
+    # less (+-1 s of the mask's edges: +-0.07 Wh; 0.5 Wh margin).
+    diff = awake.summary["aux_energy_wh"] - parked.summary["aux_energy_wh"]
+    assert diff == pytest.approx(250.0 * 300.0 / 3600.0, abs=0.5)
+
+
+def test_sample_files_have_no_parked_interval():
+    # Every sample drive keeps its car switched on: awake standstills draw >= 136 W (D3)
+    # and >= 200 W (TUM), far above the 50 W band.
+    from evsim.io import parked_mask, read_trip
+
+    root = Path(__file__).resolve().parents[1] / "data" / "measured"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for f in sorted(root.glob("*/*.gz")):
+            if f.name.startswith("Overview"):
+                continue
+            trip = read_trip(f)
+            assert parked_mask(trip.time_s, trip.speed_mps, trip.battery_power_w) is None, f

@@ -83,6 +83,9 @@ class Cycle:
     battery_temp_c : numpy.ndarray or None
         Measured battery temperature [degC]: the cell resistance follows it instead
         of the ambient.
+    parked : numpy.ndarray or None
+        1 where the vehicle stands switched off (a soak between test phases), else
+        0: no base load, devices or climate control there. None: always on.
     """
 
     name: str
@@ -96,6 +99,7 @@ class Cycle:
     dynamometer: bool = False
     aux_is_climate: bool = False
     battery_temp_c: np.ndarray | None = None
+    parked: np.ndarray | None = None
 
     @property
     def duration_s(self) -> float:

@@ -133,8 +133,8 @@ N_ACC = len(ACCUMULATORS)
 
 # Per-step inputs (columns of the ``inputs`` array).
 INPUTS = ("speed_ref_mps", "grade_pct", "aux_extra_w", "air_density_kgpm3",
-          "resistance_factor", "rolling_factor")
-I_VREF, I_GRADE, I_AUX, I_RHO, I_RFAC, I_ROLL = range(len(INPUTS))
+          "resistance_factor", "rolling_factor", "vehicle_on")
+I_VREF, I_GRADE, I_AUX, I_RHO, I_RFAC, I_ROLL, I_ON = range(len(INPUTS))
 N_INPUTS = len(INPUTS)
 
 
@@ -185,8 +185,9 @@ def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
     inputs : numpy.ndarray
         Per-step inputs, ``inputs[k, I_*]`` (:data:`INPUTS`): reference speed [m/s],
         grade [%], extra HV load [W], air density [kg/m^3], the cell
-        resistance factor for the temperature [-] and the rolling-resistance
-        factor for the temperature [-].
+        resistance factor for the temperature [-], the rolling-resistance
+        factor for the temperature [-] and 1 while the vehicle is on, 0 while it
+        is parked and switched off (no base load, no Table 3 devices).
     aux_device_w : float
         Power of the switched-on devices of Table 3, P_Ac of eq 12 [W].
     dt_s, soc_start : float
@@ -263,7 +264,7 @@ def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
         eta_mi = 1.0
         if torque != 0.0:
             eta_mi = _map_efficiency(mm_t, mm_w, mm_eta, im_t, im_w, im_eta, torque, w_m)
-        p_aux = aux_dev_hv_w + p[P_BASE_AUX] + inputs[k, I_AUX]
+        p_aux = (aux_dev_hv_w + p[P_BASE_AUX]) * inputs[k, I_ON] + inputs[k, I_AUX]
         p_max_c, p_min_c = cell_power_limits_w(src_v, r0, p[P_VMIN], p[P_VMAX])
         # Charge left in the cell bounds the current too, so SoC stays within 0..1.
         i_hi, i_lo = charge_limited_currents_a(soc, p[P_CAP], p[P_ETA_COUL], dt_s)

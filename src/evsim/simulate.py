@@ -61,9 +61,10 @@ def _check_ambient(value: float | None, field: str) -> None:
 
 
 def hvac_trace_w(vehicle: Vehicle, ambient_c: np.ndarray, dt_s: float,
-                 setpoint_c: float) -> tuple[np.ndarray, np.ndarray]:
+                 setpoint_c: float, on: np.ndarray | None = None
+                 ) -> tuple[np.ndarray, np.ndarray]:
     """Modelled climate-control load [W] and cabin temperature [degC] per step
-    (:mod:`evsim.physics.hvac`)."""
+    (:mod:`evsim.physics.hvac`); ``on`` is 0 where the vehicle is parked and off."""
     h = vehicle.hvac
     if h is None:
         raise EvsimInputError("this vehicle has no climate-control model (an 'hvac' section)",
@@ -71,7 +72,10 @@ def hvac_trace_w(vehicle: Vehicle, ambient_c: np.ndarray, dt_s: float,
     cabin0 = float(ambient_c[0]) if h.cabin_start_c is None else h.cabin_start_c
     power = np.empty(ambient_c.size)
     cabin = np.empty(ambient_c.size)
-    hvac_power_trace_w(np.ascontiguousarray(ambient_c, dtype=np.float64), float(setpoint_c),
+    on_arr = (np.ones(ambient_c.size) if on is None
+              else np.ascontiguousarray(on, dtype=np.float64))
+    hvac_power_trace_w(np.ascontiguousarray(ambient_c, dtype=np.float64), on_arr,
+                       float(setpoint_c),
                        cabin0, float(dt_s), h.ua_w_per_k, h.heat_capacity_j_per_k, h.solar_w,
                        h.occupant_w, h.control_time_constant_s, h.heater_max_w, h.heater_cop,
                        h.cooler_max_w, h.cooler_cop, h.blower_w, h.loop_heat_capacity_j_per_k,
@@ -169,7 +173,12 @@ def simulate(
             measured_aux = None
         elif v.hvac is not None:
             blower_w = v.hvac.blower_w
-    inputs[:, kernel.I_AUX] = (float(aux_power_w) + blower_w
+    on = np.ones(t.size)
+    if c.parked is not None:
+        on = (c.resample_series(dt_s, np.asarray(c.parked, dtype=np.float64), 0.0)
+              < 0.5).astype(np.float64)
+    inputs[:, kernel.I_ON] = on
+    inputs[:, kernel.I_AUX] = (float(aux_power_w) + blower_w * on
                                + c.resample_series(dt_s, measured_aux, 0.0))
 
     # Ambient: the cycle's trace, else the argument, else the vehicle's default.
@@ -201,7 +210,7 @@ def simulate(
         inputs[:, kernel.I_RFAC] = cv.resistance_factor_at(v.battery.reference_temperature_c)
     hvac_w = None
     if setpoint is not None:
-        hvac_w, _ = hvac_trace_w(v, amb, dt_s, setpoint)
+        hvac_w, _ = hvac_trace_w(v, amb, dt_s, setpoint, on)
         inputs[:, kernel.I_AUX] += hvac_w
     out, acc = kernel.allocate(t.size)
     mm, im = cv.motor_map, cv.inverter_map

@@ -25,7 +25,8 @@ def _trace(ambient_c: float, setpoint_c: float, n: int, dt: float = 1.0, cabin0=
            solar=0.0, occupant=0.0):
     amb = np.full(n, ambient_c)
     p, cab = np.empty(n), np.empty(n)
-    hvac_power_trace_w(amb, setpoint_c, ambient_c if cabin0 is None else cabin0, dt, UA,
+    hvac_power_trace_w(amb, np.ones(n), setpoint_c, ambient_c if cabin0 is None else cabin0,
+                       dt, UA,
                        C_CAB, solar, occupant, TAU, QMAX, 1.0, QCOOL, COP_C, BLOWER, C_LOOP,
                        UA_CORE, LOOP_MAX, TAU_LOOP, p, cab)
     return p, cab

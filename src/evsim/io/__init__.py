@@ -26,7 +26,7 @@ from .anl_d3 import parse_anl_d3, read_anl_d3
 from .generic import parse_generic_csv, read_generic_csv
 from .gpx import parse_gpx, read_gpx
 from .grade import DEFAULT_WINDOW_M, grade_from_elevation
-from .trip import FORMATS, Trip
+from .trip import FORMATS, Trip, parked_mask
 from .tum import parse_tum, read_tum
 
 __all__ = [
@@ -36,6 +36,7 @@ __all__ = [
     "Trip",
     "detect_format",
     "grade_from_elevation",
+    "parked_mask",
     "read_anl_d3",
     "read_generic_csv",
     "read_gpx",

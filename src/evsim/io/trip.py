@@ -28,6 +28,43 @@ _OPTIONAL = ("elevation_m", "grade_pct", "aux_power_w", "ambient_c", "battery_po
              "battery_temp_c")
 
 
+#: A standstill is taken as the vehicle parked and switched off when the measured
+#: battery power stays within this band [W] for at least :data:`PARKED_MIN_S`. An
+#: i3 that is switched on draws 240-340 W at standstill (12 V system) even with
+#: climate control off, so a magnitude below 50 W means it is off.
+PARKED_MAX_POWER_W = 50.0
+#: Shortest parked interval recognised [s].
+PARKED_MIN_S = 60.0
+
+
+def parked_mask(time_s: np.ndarray, speed_mps: np.ndarray,
+                battery_power_w: np.ndarray | None) -> np.ndarray | None:
+    """Where a measured drive stands parked with the vehicle switched off.
+
+    A soak between dynamometer test phases (the vehicle keyed off) draws next to
+    nothing from the battery, where a switched-on car draws its 12 V base load.
+    Points in a standstill of at least :data:`PARKED_MIN_S` throughout which
+    ``|battery_power_w| <= PARKED_MAX_POWER_W`` are marked 1, others 0. None when
+    the battery power is not measured or no such interval exists.
+    """
+    if battery_power_w is None:
+        return None
+    quiet = (speed_mps <= 0.0) & (np.abs(battery_power_w) <= PARKED_MAX_POWER_W)
+    mask = np.zeros(time_s.size)
+    k, n = 0, time_s.size
+    while k < n:
+        if not quiet[k]:
+            k += 1
+            continue
+        j = k
+        while j + 1 < n and quiet[j + 1]:
+            j += 1
+        if time_s[j] - time_s[k] >= PARKED_MIN_S:
+            mask[k:j + 1] = 1.0
+        k = j + 1
+    return mask if mask.any() else None
+
+
 @dataclass(frozen=True, eq=False)
 class Trip:
     """A measured drive: speed against time and the channels recorded with it.
@@ -181,8 +218,9 @@ class Trip:
         Cycle
             Speed, grade (given; else from elevation; else None, i.e. flat), the measured
             extra HV load as ``aux_power_w`` and the ambient temperature, named and
-            sourced like the trip; ``dynamometer`` is set for ANL D3 tests. The arrays
-            are copies.
+            sourced like the trip; ``dynamometer`` is set for ANL D3 tests; and the
+            intervals where the measured battery power shows the vehicle parked and
+            switched off (:func:`parked_mask`). The arrays are copies.
         """
         def _copy(x: np.ndarray | None) -> np.ndarray | None:
             return None if x is None else np.array(x, dtype=np.float64)
@@ -196,4 +234,5 @@ class Trip:
                      aux_power_w=_copy(self.aux_power_w), ambient_c=_copy(self.ambient_c),
                      dynamometer=self.format == "anl_d3",
                      aux_is_climate=bool(self.meta.get("aux_is_climate", False)),
-                     battery_temp_c=_copy(self.battery_temp_c))
+                     battery_temp_c=_copy(self.battery_temp_c),
+                     parked=parked_mask(self.time_s, self.speed_mps, self.battery_power_w))

@@ -141,7 +141,8 @@ def heater_power_w(core_heat_w: float, loop_c: float, loop_target_c: float,
 
 
 @njit(cache=True)
-def hvac_power_trace_w(ambient_c: np.ndarray, setpoint_c: float, cabin_start_c: float,
+def hvac_power_trace_w(ambient_c: np.ndarray, on: np.ndarray, setpoint_c: float,
+                       cabin_start_c: float,
                        dt_s: float, ua_w_per_k: float, heat_capacity_j_per_k: float,
                        solar_w: float, occupant_w: float, tau_s: float, heater_max_w: float,
                        heater_cop: float, cooler_max_w: float, cooler_cop: float,
@@ -150,9 +151,11 @@ def hvac_power_trace_w(ambient_c: np.ndarray, setpoint_c: float, cabin_start_c: 
                        power_w: np.ndarray, cabin_c: np.ndarray) -> None:
     """Electrical HVAC load and cabin temperature over a trip (eq H1-H7).
 
-    The coolant loop starts at the cabin's temperature. Fills ``power_w[k]`` [W]
-    and ``cabin_c[k]`` [degC] for every step ``k`` of the ambient trace (each of
-    the same length, preallocated by the caller).
+    The coolant loop starts at the cabin's temperature. Where ``on[k]`` is 0 (the
+    vehicle parked and switched off) the system is off: no heat, no power, the
+    cabin drifting toward ambient. Fills ``power_w[k]`` [W] and ``cabin_c[k]``
+    [degC] for every step ``k`` of the ambient trace (each of the same length,
+    preallocated by the caller).
     """
     t_cab = cabin_start_c
     t_loop = cabin_start_c
@@ -162,6 +165,12 @@ def hvac_power_trace_w(ambient_c: np.ndarray, setpoint_c: float, cabin_start_c: 
         q_core = 0.0
         q_heater = 0.0
         q_ac = 0.0
+        if on[k] < 0.5:
+            power_w[k] = 0.0
+            cabin_c[k] = t_cab
+            t_cab = cabin_temperature_step_c(t_cab, ambient_c[k], 0.0, solar_w, occupant_w,
+                                             ua_w_per_k, heat_capacity_j_per_k, dt_s)
+            continue
         if req > 0.0:
             target = loop_target_temperature_c(t_cab, req, core_ua_w_per_k, loop_max_c)
             q_core = heater_core_heat_w(t_loop, t_cab, core_ua_w_per_k, req)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
@@ -14,7 +15,7 @@ from .physics.dynamics import rolling_temperature_factor
 from .physics.environment import air_density_kgpm3, barometric_pressure_pa
 from .physics.hvac import hvac_power_trace_w
 from .results import Result
-from .vehicle import Vehicle, load_vehicle
+from .vehicle import CompiledVehicle, Vehicle, load_vehicle
 
 AMBIENT_RANGE_C = (-60.0, 70.0)
 """Ambient temperatures accepted [degC]."""
@@ -81,6 +82,86 @@ def hvac_trace_w(vehicle: Vehicle, ambient_c: np.ndarray, dt_s: float,
                        h.cooler_max_w, h.cooler_cop, h.blower_w, h.loop_heat_capacity_j_per_k,
                        h.core_ua_w_per_k, h.loop_max_c, h.loop_time_constant_s, power, cabin)
     return power, cabin
+
+
+def build_inputs(v: Vehicle, cv: CompiledVehicle, c: Cycle, dt_s: float, aux_power_w: float,
+                 ambient_c: float | None, setpoint_c: float | None
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None, dict[str, Any]]:
+    """The kernel's per-step inputs for a cycle (:data:`evsim.kernel.INPUTS`).
+
+    Returns the time grid [s], the input array, the modelled climate load [W] (None
+    when the model is off) and the run's conditions (for :class:`Result`).
+    """
+    t, vref, grade = c.resample(dt_s)
+    inputs = kernel.allocate_inputs(t.size)
+    inputs[:, kernel.I_VREF] = vref
+    inputs[:, kernel.I_GRADE] = grade
+
+    # Switched on, except where the cycle stands parked and off.
+    on = np.ones(t.size)
+    if c.parked is not None:
+        on = (c.resample_series(dt_s, np.asarray(c.parked, dtype=np.float64), 0.0)
+              < 0.5).astype(np.float64)
+    inputs[:, kernel.I_ON] = on
+
+    # Extra load. Measured climate power (cycle.aux_is_climate): the model replaces it
+    # when on; when off, the blower it leaves out (12 V) is added.
+    measured_aux = c.aux_power_w
+    blower_w = 0.0
+    if c.aux_is_climate and measured_aux is not None:
+        if setpoint_c is not None:
+            measured_aux = None
+        elif v.hvac is not None:
+            blower_w = v.hvac.blower_w
+    inputs[:, kernel.I_AUX] = (aux_power_w + blower_w * on
+                               + c.resample_series(dt_s, measured_aux, 0.0))
+
+    # Ambient: the cycle's trace, else the argument, else the vehicle's default.
+    ambient_given = c.ambient_c is not None or ambient_c is not None
+    amb = c.resample_series(dt_s, c.ambient_c, v.environment.ambient_c
+                            if ambient_c is None else ambient_c)
+    rl = v.road_load
+    on_road = ambient_given and not c.dynamometer  # a dyno applies its road load as set
+    if on_road:
+        inputs[:, kernel.I_RHO] = air_density_kgpm3(
+            amb, barometric_pressure_pa(v.environment.altitude_m))
+        # Tyres roll harder in the cold (ISO 28580).
+        inputs[:, kernel.I_ROLL] = rolling_temperature_factor(
+            amb, rl.rolling_temperature_coefficient_per_k, rl.reference_temperature_c)
+    else:
+        coast = rl.model == "coastdown" and rl.coastdown is not None
+        inputs[:, kernel.I_RHO] = (rl.coastdown.reference_air_density_kgpm3 if coast
+                                   else v.environment.air_density_kgpm3)
+        inputs[:, kernel.I_ROLL] = 1.0
+
+    # The cell takes the measured battery temperature, else the ambient (there is no
+    # thermal model of the pack).
+    if c.battery_temp_c is not None:
+        cell_c = c.resample_series(dt_s, c.battery_temp_c, 0.0)
+    elif ambient_given:
+        cell_c = amb
+    else:
+        cell_c = np.full(t.size, v.battery.reference_temperature_c)
+    inputs[:, kernel.I_RFAC] = cv.resistance_factor_at(cell_c)
+
+    hvac_w = None
+    if setpoint_c is not None:
+        hvac_w, _ = hvac_trace_w(v, amb, dt_s, setpoint_c, on)
+        inputs[:, kernel.I_AUX] += hvac_w
+
+    amb_mean = float(np.mean(amb))
+    conditions = {
+        "ambient_c": amb_mean if ambient_given else None,
+        "cabin_setpoint_c": setpoint_c,
+        "dynamometer": bool(c.dynamometer),
+        "air_density_kgpm3": float(np.mean(inputs[:, kernel.I_RHO])),
+        "charger_efficiency": (v.charger.efficiency(amb_mean) if v.charger is not None
+                               else None),
+        "climate_blower_w": blower_w,
+        "measured_climate_replaced": bool(c.aux_is_climate and c.aux_power_w is not None
+                                          and setpoint_c is not None),
+    }
+    return t, inputs, hvac_w, conditions
 
 
 def simulate(
@@ -160,75 +241,13 @@ def simulate(
     devices = resolve_aux(v, c, aux)
     device_w = v.aux_devices_power_w(devices)
     cv = v.compile()
-    t, vref, grade = c.resample(dt_s)
-    inputs = kernel.allocate_inputs(t.size)
-    inputs[:, kernel.I_VREF] = vref
-    inputs[:, kernel.I_GRADE] = grade
-    # Measured climate power (cycle.aux_is_climate): the model replaces it when on;
-    # when off, the blower it leaves out (12 V) is added.
-    measured_aux = c.aux_power_w
-    blower_w = 0.0
-    if c.aux_is_climate and measured_aux is not None:
-        if setpoint is not None:
-            measured_aux = None
-        elif v.hvac is not None:
-            blower_w = v.hvac.blower_w
-    on = np.ones(t.size)
-    if c.parked is not None:
-        on = (c.resample_series(dt_s, np.asarray(c.parked, dtype=np.float64), 0.0)
-              < 0.5).astype(np.float64)
-    inputs[:, kernel.I_ON] = on
-    inputs[:, kernel.I_AUX] = (float(aux_power_w) + blower_w * on
-                               + c.resample_series(dt_s, measured_aux, 0.0))
-
-    # Ambient: the cycle's trace, else the argument, else the vehicle's default.
-    ambient_given = c.ambient_c is not None or ambient_c is not None
-    amb = c.resample_series(dt_s, c.ambient_c, v.environment.ambient_c
-                            if ambient_c is None else ambient_c)
-    rl = v.road_load
-    coast = rl.model == "coastdown" and rl.coastdown is not None
-    if ambient_given and not c.dynamometer:
-        p_amb = barometric_pressure_pa(v.environment.altitude_m)
-        inputs[:, kernel.I_RHO] = air_density_kgpm3(amb, p_amb)
-    else:  # the vehicle's own air density; a dynamometer applies its road load as set
-        inputs[:, kernel.I_RHO] = (rl.coastdown.reference_air_density_kgpm3 if coast
-                                   else v.environment.air_density_kgpm3)
-    # Tyres roll harder in the cold (ISO 28580), on the road: a dynamometer applies
-    # its road load as set.
-    inputs[:, kernel.I_ROLL] = 1.0
-    if ambient_given and not c.dynamometer:
-        inputs[:, kernel.I_ROLL] = rolling_temperature_factor(
-            amb, rl.rolling_temperature_coefficient_per_k, rl.reference_temperature_c)
-    # The cell takes the measured battery temperature, else the ambient (there is no
-    # thermal model of the pack).
-    if c.battery_temp_c is not None:
-        inputs[:, kernel.I_RFAC] = cv.resistance_factor_at(
-            c.resample_series(dt_s, c.battery_temp_c, 0.0))
-    elif ambient_given:
-        inputs[:, kernel.I_RFAC] = cv.resistance_factor_at(amb)
-    else:
-        inputs[:, kernel.I_RFAC] = cv.resistance_factor_at(v.battery.reference_temperature_c)
-    hvac_w = None
-    if setpoint is not None:
-        hvac_w, _ = hvac_trace_w(v, amb, dt_s, setpoint, on)
-        inputs[:, kernel.I_AUX] += hvac_w
+    t, inputs, hvac_w, conditions = build_inputs(v, cv, c, float(dt_s), float(aux_power_w),
+                                                 ambient_c, setpoint)
     out, acc = kernel.allocate(t.size)
     mm, im = cv.motor_map, cv.inverter_map
     kernel.run(cv.params, mm.torque_nm, mm.speed_radps, mm.efficiency, im.torque_nm,
                im.speed_radps, im.efficiency, cv.no_load_speed_radps, cv.no_load_loss_w,
                cv.cell_soc, cv.cell_table, inputs, device_w, float(dt_s), float(soc0), out, acc)
-    amb_mean = float(np.mean(amb))
-    conditions = {
-        "ambient_c": amb_mean if ambient_given else None,
-        "cabin_setpoint_c": setpoint,
-        "dynamometer": bool(c.dynamometer),
-        "air_density_kgpm3": float(np.mean(inputs[:, kernel.I_RHO])),
-        "charger_efficiency": (v.charger.efficiency(amb_mean) if v.charger is not None
-                               else None),
-        "climate_blower_w": blower_w,
-        "measured_climate_replaced": bool(c.aux_is_climate and c.aux_power_w is not None
-                                          and setpoint is not None),
-    }
     return Result(vehicle=v, cycle=c, dt_s=float(dt_s), time_s=t, data=out, acc=acc,
                   aux_devices=devices, aux_device_power_w=device_w,
                   aux_power_w=float(aux_power_w), hvac_power_w=hvac_w,

@@ -228,19 +228,14 @@ def _no_output(cwd: Path, *keep: str) -> None:
     assert sorted(p.name for p in cwd.iterdir()) == sorted(keep)
 
 
-def test_calibrate_unknown_parameter(run_cli, one_line_error, tmp_path, data):
-    proc = run_cli("calibrate", data["udds700"], "--params", "base_load_w,drag_fudge",
-                   cwd=tmp_path)
+@pytest.mark.parametrize(("params", "named"), [
+    ("base_load_w,drag_fudge", "drag_fudge"),    # an unknown parameter
+    ("base_load_w,base_load_w", "base_load_w"),  # a parameter named twice
+])
+def test_calibrate_bad_params(run_cli, one_line_error, tmp_path, data, params, named):
+    proc = run_cli("calibrate", data["udds700"], "--params", params, cwd=tmp_path)
     assert proc.returncode == 1
-    one_line_error(proc.stderr, "--params", "drag_fudge")
-    _no_output(tmp_path)
-
-
-def test_calibrate_parameter_named_twice(run_cli, one_line_error, tmp_path, data):
-    proc = run_cli("calibrate", data["udds700"], "--params", "base_load_w,base_load_w",
-                   cwd=tmp_path)
-    assert proc.returncode == 1
-    one_line_error(proc.stderr, "--params", "base_load_w")
+    one_line_error(proc.stderr, "--params", named)
     _no_output(tmp_path)
 
 

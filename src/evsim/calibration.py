@@ -126,10 +126,11 @@ class CalibrationResult:
 
     def report(self) -> dict[str, Any]:
         """The figures of ``evsim calibrate --json``."""
+        keys = ("file", "distance_km", "measured_battery_energy_wh",
+                "simulated_battery_energy_wh", "error_pct")
+
         def rows(cs: list[Comparison]) -> list[dict[str, Any]]:
-            return [{k: c.row()[k] for k in ("file", "distance_km", "measured_battery_energy_wh",
-                                             "simulated_battery_energy_wh", "error_pct")}
-                    for c in cs]
+            return [{k: row[k] for k in keys} for row in (c.row() for c in cs)]
 
         return {
             "vehicle": self.base.name,

@@ -49,6 +49,11 @@ STANDARD_CYCLES: dict[str, tuple[str, str]] = {
 }
 
 
+def trace_distance_km(time_s: np.ndarray, speed_mps: np.ndarray) -> float:
+    """Distance of a speed trace by the trapezoidal rule [km]."""
+    return float(np.trapezoid(speed_mps, time_s) / 1000.0)
+
+
 @dataclass(frozen=True)
 class Cycle:
     """A drive cycle: speed (and grade) against time.
@@ -109,7 +114,7 @@ class Cycle:
     @property
     def distance_km(self) -> float:
         """Distance of the schedule by the trapezoidal rule [km]."""
-        return float(np.trapezoid(self.speed_mps, self.time_s) / 1000.0)
+        return trace_distance_km(self.time_s, self.speed_mps)
 
     @property
     def max_speed_kmh(self) -> float:

@@ -162,6 +162,20 @@ def _drive_power_w(mech_w: float, eta: float, speed_radps: float, no_load: bool,
 
 
 @njit(cache=True)
+def _regen_to_friction(f_regen: float, f_fric: float, p_el: float, p_allowed_w: float,
+                       wheel_radius_m: float, gear: float, eta_g: float
+                       ) -> tuple[float, float, float]:
+    """Scale regeneration so that its DC power (``p_el`` < 0) comes to ``p_allowed_w``;
+    the friction brake takes the force shed. Returns the new regen and friction forces
+    [N] and the motor torque [N m]."""
+    scale = min(max(p_allowed_w / p_el, 0.0), 1.0)
+    moved = f_regen * (1.0 - scale)
+    f_regen -= moved
+    return f_regen, f_fric + moved, -regen_motor_torque_nm(f_regen, wheel_radius_m, gear,
+                                                            eta_g)
+
+
+@njit(cache=True)
 def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
         im_t: np.ndarray, im_w: np.ndarray, im_eta: np.ndarray, nl_w: np.ndarray,
         nl_loss: np.ndarray, cell_soc: np.ndarray, cell_tab: np.ndarray,
@@ -281,11 +295,8 @@ def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
                                       loss_scale)
                 if p_el + p_aux >= p_min or p_el >= 0.0:
                     break
-                scale = min(max((p_min - p_aux) / p_el, 0.0), 1.0)
-                moved = f_regen * (1.0 - scale)
-                f_regen -= moved
-                f_fric += moved
-                torque = -regen_motor_torque_nm(f_regen, r, gear, eta_g)
+                f_regen, f_fric, torque = _regen_to_friction(f_regen, f_fric, p_el,
+                                                             p_min - p_aux, r, gear, eta_g)
                 if torque < 0.0:
                     eta_mi = _map_efficiency(mm_t, mm_w, mm_eta, im_t, im_w, im_eta, torque,
                                              w_m)
@@ -342,11 +353,8 @@ def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
                 # torque): no traction this step, so the battery limit always holds.
                 torque = 0.0
             elif it < 3:
-                scale = min(max((p_min - p_aux) / p_el, 0.0), 1.0)
-                moved = f_regen * (1.0 - scale)
-                f_regen -= moved
-                f_fric += moved
-                torque = -regen_motor_torque_nm(f_regen, r, gear, eta_g)
+                f_regen, f_fric, torque = _regen_to_friction(f_regen, f_fric, p_el,
+                                                             p_min - p_aux, r, gear, eta_g)
                 if torque < 0.0:
                     eta_mi = _map_efficiency(mm_t, mm_w, mm_eta, im_t, im_w, im_eta, torque,
                                              w_m)

@@ -157,9 +157,6 @@ def build_inputs(v: Vehicle, cv: CompiledVehicle, c: Cycle, dt_s: float, aux_pow
         "air_density_kgpm3": float(np.mean(inputs[:, kernel.I_RHO])),
         "charger_efficiency": (v.charger.efficiency(amb_mean) if v.charger is not None
                                else None),
-        "climate_blower_w": blower_w,
-        "measured_climate_replaced": bool(c.aux_is_climate and c.aux_power_w is not None
-                                          and setpoint_c is not None),
     }
     return t, inputs, hvac_w, conditions
 

@@ -106,7 +106,7 @@ class Comparison:
                                        float(np.trapezoid(t.aux_power_w, t.time_s) / 3600.0)),
             "hvac_energy_wh": r.hvac_energy_wh,
             "wall_energy_wh": r.wall_energy_wh,
-            "max_speed_error_kmh": r.summary["max_speed_error_kmh"],
+            "max_speed_error_kmh": float(np.max(np.abs(r.speed_error_kmh))),
         }
 
     def plot(self, path: str | Path, fmt: str | None = None) -> None:

@@ -509,47 +509,48 @@ def read_cell_table(path: Path) -> tuple[np.ndarray, np.ndarray]:
     return soc, np.ascontiguousarray(df[cols].to_numpy(dtype=np.float64))
 
 
-# Indices into CompiledVehicle.params (module-level ints: numba folds them as constants).
+# Indices into CompiledVehicle.params (module-level ints: numba folds them as constants;
+# its on-disk cache is keyed on kernel.py only, so after renumbering these delete the
+# cached *.nbi/*.nbc files or touch kernel.py).
 P_MASS = 0
 P_DELTA = 1
 P_CD = 2
 P_AREA = 3
-P_RHO = 4
-P_G = 5
-P_WIND = 6
-P_CRR0 = 7
-P_CRR_VS = 8
-P_COAST = 9  # 1.0 = coast-down road load, 0.0 = the paper's
-P_CD_A = 10
-P_CD_B = 11
-P_CD_C = 12
-P_RWHEEL = 13
-P_PHI = 14
-P_GEAR = 15
-P_ETA_G = 16
-P_TMAX = 17
-P_PMAX = 18
-P_WMAX = 19
-P_REGEN_PMAX_MOTOR = 20
-P_REGEN_U1 = 21
-P_REGEN_U2 = 22
-P_REGEN_DECEL = 23
-P_REGEN_SOC = 24
-P_KP = 25
-P_KI = 26
-P_NS = 27
-P_NP = 28
-P_CAP = 29
-P_VMIN = 30
-P_VMAX = 31
-P_ETA_COUL = 32
-P_ETA_DCDC = 33
-P_ETA_12V = 34
-P_NOLOAD = 35  # 1.0 = the road load holds the drive's no-load loss
-P_BASE_AUX = 36
-P_CD_RHO = 37  # air density the coast-down C term holds
-P_LOSS_SCALE = 38  # multiplier of the drive (machine + inverter) loss
-N_PARAMS = 39
+P_G = 4
+P_WIND = 5
+P_CRR0 = 6
+P_CRR_VS = 7
+P_COAST = 8  # 1.0 = coast-down road load, 0.0 = the paper's
+P_CD_A = 9
+P_CD_B = 10
+P_CD_C = 11
+P_RWHEEL = 12
+P_PHI = 13
+P_GEAR = 14
+P_ETA_G = 15
+P_TMAX = 16
+P_PMAX = 17
+P_WMAX = 18
+P_REGEN_PMAX_MOTOR = 19
+P_REGEN_U1 = 20
+P_REGEN_U2 = 21
+P_REGEN_DECEL = 22
+P_REGEN_SOC = 23
+P_KP = 24
+P_KI = 25
+P_NS = 26
+P_NP = 27
+P_CAP = 28
+P_VMIN = 29
+P_VMAX = 30
+P_ETA_COUL = 31
+P_ETA_DCDC = 32
+P_ETA_12V = 33
+P_NOLOAD = 34  # 1.0 = the road load holds the drive's no-load loss
+P_BASE_AUX = 35
+P_CD_RHO = 36  # air density the coast-down C term holds
+P_LOSS_SCALE = 37  # multiplier of the drive (machine + inverter) loss
+N_PARAMS = 38
 
 
 def _compile(v: Vehicle) -> CompiledVehicle:
@@ -561,7 +562,6 @@ def _compile(v: Vehicle) -> CompiledVehicle:
     p[P_DELTA] = b.rotating_inertia_factor
     p[P_CD] = b.drag_coefficient
     p[P_AREA] = b.frontal_area_m2
-    p[P_RHO] = env.air_density_kgpm3
     p[P_G] = env.gravity_mps2
     p[P_WIND] = env.wind_speed_mps
     p[P_CRR0] = rl.rolling_base_coefficient

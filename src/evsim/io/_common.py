@@ -234,14 +234,33 @@ def drop_duplicate_rows(table: Table) -> int:
     return n
 
 
-def check_time(time_s: np.ndarray, src: str, field: str, lines: Iterable[int]) -> None:
-    """Time must be >= 0 and strictly increasing; the message names the row."""
+def missing_column(table: Table, field: str) -> EvsimInputError:
+    """The error for a required column the file lacks, listing the columns it has."""
+    found = ", ".join(h.strip() for h in table.header)
+    return EvsimInputError(f"missing column (found: {found})", source=table.source, field=field)
+
+
+def locate_columns(table: Table, columns: dict[str, tuple[str, ...]],
+                   required: dict[str, str]) -> dict[str, int | None]:
+    """Position of each column by its aliases; a ``required`` key (-> the name to report)
+    that is not found raises :func:`missing_column`."""
+    pos = {key: table.find(*aliases) for key, aliases in columns.items()}
+    for key, label in required.items():
+        if pos[key] is None:
+            raise missing_column(table, label)
+    return pos
+
+
+def check_time(time_s: np.ndarray, src: str, field: str, lines: Iterable[int], *,
+               allow_negative: bool = False) -> None:
+    """Time must be >= 0 (unless ``allow_negative``) and strictly increasing; the
+    message names the row."""
     line_no = np.asarray(list(lines) if not isinstance(lines, np.ndarray) else lines)
     if len(time_s) < 2:
         raise EvsimInputError(f"need at least 2 rows, found {len(time_s)}", source=src,
                               field=field)
     neg = time_s < 0.0
-    if neg.any():
+    if neg.any() and not allow_negative:
         i = int(np.argmax(neg))
         raise EvsimInputError(f"time must not be negative (row {line_no[i]})", source=src,
                               field=field, value=float(time_s[i]))

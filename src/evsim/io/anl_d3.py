@@ -58,11 +58,12 @@ from ..cycles import MPH_TO_MPS
 from ..errors import EvsimInputError
 from ._common import (
     SPEED_NOISE_MPS,
-    Table,
     check_speed,
+    check_time,
     decode_text,
     drop_duplicate_rows,
     fill_gaps,
+    locate_columns,
     optional_column,
     read_bytes,
     read_table,
@@ -116,11 +117,6 @@ def read_anl_d3(path: str | Path, phases: int | Iterable[int] | None = None) -> 
     return parse_anl_d3(read_bytes(path), str(path), phases=phases)
 
 
-def _missing(table: Table, field: str) -> EvsimInputError:
-    found = ", ".join(h.strip() for h in table.header)
-    return EvsimInputError(f"missing column (found: {found})", source=table.source, field=field)
-
-
 def assign_phases(phase: np.ndarray) -> np.ndarray:
     """Whole phase number of each row from the (edge-interpolated) ``Phase_#`` column."""
     whole = np.abs(phase - np.rint(phase)) < 1e-6
@@ -161,22 +157,14 @@ def parse_anl_d3(raw: bytes, src: str, *,
                  phases: int | Iterable[int] | None = None) -> Trip:
     """:func:`read_anl_d3` on the file's (gunzipped) bytes; ``src`` is its path."""
     table = read_table(decode_text(raw), src, "\t")
-    pos = {key: table.find(*aliases) for key, aliases in COLUMNS.items()}
-    if pos["time"] is None:
-        raise _missing(table, "Time[sec]")
-    if pos["speed"] is None:
-        raise _missing(table, "Dyno_Speed[mph]")
+    pos = locate_columns(table, COLUMNS, {"time": "Time[sec]", "speed": "Dyno_Speed[mph]"})
     meta: dict[str, Any] = {"columns": [h.strip() for h in table.header],
                             "attribution": ATTRIBUTION,
                             "dropped_duplicate_rows": drop_duplicate_rows(table)}
     t_name = table.name(pos["time"])
     t_all = required_column(table, pos["time"])
+    check_time(t_all, src, t_name, table.lines, allow_negative=True)  # the log starts at -10 s
     dt = np.diff(t_all)
-    if np.any(dt <= 0.0):
-        i = int(np.argmax(dt <= 0.0))
-        raise EvsimInputError(f"time must strictly increase (row {table.lines[i + 1]}: "
-                              f"{t_all[i + 1]:g} after {t_all[i]:g})", source=src,
-                              field=t_name, value=float(t_all[i + 1]))
     dt_nominal = float(np.median(dt)) if dt.size else 0.1
     kept = t_all >= 0.0
     meta["dropped_pre_test_rows"] = int((~kept).sum())

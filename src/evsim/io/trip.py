@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from ..cycles import Cycle
+from ..cycles import Cycle, trace_distance_km
 from ..errors import EvsimInputError
 from .grade import DEFAULT_WINDOW_M, grade_from_elevation
 
@@ -50,18 +50,12 @@ def parked_mask(time_s: np.ndarray, speed_mps: np.ndarray,
     if battery_power_w is None:
         return None
     quiet = (speed_mps <= 0.0) & (np.abs(battery_power_w) <= PARKED_MAX_POWER_W)
+    edges = np.diff(np.concatenate([[0], quiet.astype(np.int8), [0]]))
+    starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1  # inclusive
     mask = np.zeros(time_s.size)
-    k, n = 0, time_s.size
-    while k < n:
-        if not quiet[k]:
-            k += 1
-            continue
-        j = k
-        while j + 1 < n and quiet[j + 1]:
-            j += 1
-        if time_s[j] - time_s[k] >= PARKED_MIN_S:
-            mask[k:j + 1] = 1.0
-        k = j + 1
+    for a, b in zip(starts, ends, strict=True):
+        if time_s[b] - time_s[a] >= PARKED_MIN_S:
+            mask[a:b + 1] = 1.0
     return mask if mask.any() else None
 
 
@@ -175,7 +169,7 @@ class Trip:
     @property
     def distance_km(self) -> float:
         """Distance driven, trapezoidal integral of the speed [km]."""
-        return float(np.trapezoid(self.speed_mps, self.time_s) / 1000.0)
+        return trace_distance_km(self.time_s, self.speed_mps)
 
     @property
     def measured_battery_energy_wh(self) -> float | None:

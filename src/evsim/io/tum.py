@@ -87,6 +87,8 @@ from ._common import (
     fill_gaps,
     implausible_to_nan,
     linear_runs,
+    locate_columns,
+    missing_column,
     norm_name,
     optional_column,
     read_bytes,
@@ -175,22 +177,13 @@ def _warn(meta: dict[str, Any], message: str) -> None:
     warnings.warn(message, MeasuredDataWarning, stacklevel=4)
 
 
-def _missing(table: Table, field: str) -> EvsimInputError:
-    found = ", ".join(h.strip() for h in table.header)
-    return EvsimInputError(f"missing column (found: {found})", source=table.source, field=field)
-
-
 def parse_tum(raw: bytes, src: str, *, heating: str = "auto") -> Trip:
     """:func:`read_tum` on the file's (gunzipped) bytes; ``src`` is its path."""
     if heating not in (*HEATING_CHANNELS, "auto", "none"):
         raise EvsimInputError("unknown heating channel (auto, can, lin, requested, none)",
                               source=src, field="heating", value=heating)
     table = read_table(decode_text(raw), src, ";")
-    pos = {key: table.find(*aliases) for key, aliases in COLUMNS.items()}
-    if pos["time"] is None:
-        raise _missing(table, "Time [s]")
-    if pos["speed"] is None:
-        raise _missing(table, "Velocity [km/h]")
+    pos = locate_columns(table, COLUMNS, {"time": "Time [s]", "speed": "Velocity [km/h]"})
     meta: dict[str, Any] = {
         "columns": [h.strip() for h in table.header],
         "dropped_duplicate_rows": drop_duplicate_rows(table),
@@ -287,7 +280,7 @@ def _hvac(table: Table, pos: dict[str, int | None], channels: dict[str, np.ndarr
         if heating not in options:
             field = {"can": "Heating Power CAN [kW]", "lin": "Heating Power LIN [W]",
                      "requested": "Requested Heating Power [W]"}[heating]
-            raise _missing(table, field) if pos[key] is None else EvsimInputError(
+            raise missing_column(table, field) if pos[key] is None else EvsimInputError(
                 "no valid value in the column", source=src, field=field)
         chosen = heating
     elif heating == "auto" and options:

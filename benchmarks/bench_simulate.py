@@ -58,7 +58,7 @@ def bench_in_process(repeat: int) -> None:
                    cv.motor_map.efficiency, cv.inverter_map.torque_nm,
                    cv.inverter_map.speed_radps, cv.inverter_map.efficiency,
                    cv.no_load_speed_radps, cv.no_load_loss_w, cv.cell_soc, cv.cell_table,
-                   inputs, 0.0, 0.1, 0.9, out, acc)
+                   inputs, 0.0, 0.1, 0.9, kernel.no_stop(), out, acc)
         ktimes.append(time.perf_counter() - t0)
     print(f"in-process UDDS, dt 0.1 s ({t.size} steps), {repeat} runs:")
     print(f"  evsim.simulate   median {1e3 * statistics.median(times):7.2f} ms   "

@@ -137,6 +137,13 @@ INPUTS = ("speed_ref_mps", "grade_pct", "aux_extra_w", "air_density_kgpm3",
 I_VREF, I_GRADE, I_AUX, I_RHO, I_RFAC, I_ROLL, I_ON = range(len(INPUTS))
 N_INPUTS = len(INPUTS)
 
+# Stop conditions (the ``stop`` array), for runs to depletion. A value <= 0 turns one off.
+STOPS = ("soc_min", "trace_tolerance_mps", "trace_time_s")
+S_SOC_MIN, S_TRACE_TOL, S_TRACE_TIME = range(len(STOPS))
+#: Why a run ended (the second value :func:`run` returns).
+STOP_REASONS = ("end_of_schedule", "soc_min", "cannot_follow_trace")
+STOP_END, STOP_SOC, STOP_TRACE = range(len(STOP_REASONS))
+
 
 @njit(cache=True)
 def _map_efficiency(mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray, im_t: np.ndarray,
@@ -175,13 +182,13 @@ def _regen_to_friction(f_regen: float, f_fric: float, p_el: float, p_allowed_w: 
                                                             eta_g)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
         im_t: np.ndarray, im_w: np.ndarray, im_eta: np.ndarray, nl_w: np.ndarray,
         nl_loss: np.ndarray, cell_soc: np.ndarray, cell_tab: np.ndarray,
         inputs: np.ndarray, aux_device_w: float, dt_s: float, soc_start: float,
-        out: np.ndarray, acc: np.ndarray) -> None:
-    """Simulate the whole schedule; fill ``out[n, N_CHANNELS]`` and ``acc[N_ACC]``.
+        stop: np.ndarray, out: np.ndarray, acc: np.ndarray) -> tuple[int, int]:
+    """Simulate the schedule; fill ``out[n, N_CHANNELS]`` and ``acc[N_ACC]``.
 
     Parameters
     ----------
@@ -206,11 +213,21 @@ def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
         Power of the switched-on devices of Table 3, P_Ac of eq 12 [W].
     dt_s, soc_start : float
         Time step [s] and initial SoC [-].
+    stop : numpy.ndarray
+        Stop conditions (:data:`STOPS`; :func:`no_stop` for none): the run ends
+        early once the SoC is down to ``stop[S_SOC_MIN]``, or once the battery's
+        power limit has kept the car more than ``stop[S_TRACE_TOL]`` [m/s] below
+        the schedule for ``stop[S_TRACE_TIME]`` [s] on end.
     out, acc : numpy.ndarray
         Preallocated outputs (:func:`allocate`).
 
+    Returns
+    -------
+    n_used, reason : int
+        Rows of ``out`` filled, and why the run ended (:data:`STOP_REASONS`).
+
     Row k of ``out`` holds the state at the start of step k and the step's
-    powers and forces (the last row: the final state, zero power).
+    powers and forces (the last row filled: the final state, zero power).
     """
     n = inputs.shape[0]
     mass = p[P_MASS]
@@ -224,6 +241,12 @@ def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
     aux_dev_hv_w = aux_power_demand_w(aux_device_w, p[P_ETA_DCDC], p[P_ETA_12V])
     no_load = p[P_NOLOAD] > 0.5
     loss_scale = p[P_LOSS_SCALE]
+    soc_stop = stop[S_SOC_MIN]
+    trace_tol = stop[S_TRACE_TOL]
+    trace_time = stop[S_TRACE_TIME] if trace_tol > 0.0 else 0.0
+    lag_s = 0.0
+    reason = STOP_END
+    n_used = n
 
     for j in range(N_ACC):
         acc[j] = 0.0
@@ -247,8 +270,13 @@ def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
         row[C_V] = v
         row[C_SOC] = soc
         row[C_GRADE] = inputs[k, I_GRADE]
-        if k == n - 1:
+        if soc_stop > 0.0 and soc <= soc_stop:
+            reason = STOP_SOC
+        elif trace_time > 0.0 and lag_s >= trace_time:
+            reason = STOP_TRACE
+        if k == n - 1 or reason != STOP_END:
             row[C_VBAT] = pack_voltage_v(terminal_voltage_v(ocv, r0, 0.0, v1), p[P_NS])
+            n_used = k + 1
             break
 
         # ---- driver (eq 6): aim at the schedule's next point
@@ -317,6 +345,7 @@ def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
         # over the step follows the mean speed; if that exceeds the battery's limit the
         # torque is cut back and the step solved again (up to three times, then with
         # no traction at all).
+        limited = False
         for it in range(5):
             f_t = tractive_force_n(torque, gear, eta_g, r) if torque > 0.0 else 0.0
             # At standstill rolling resistance is static: it holds the car, never pushes.
@@ -341,6 +370,7 @@ def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
             # little more of the battery than the start of the step did.
             under = (torque < 0.0 and p_el < 0.0
                      and p_el + p_aux < p_min - 1e-12 * max(abs(p_min), 1.0))
+            limited = limited or over
             if not (over or under) or it == 4:
                 break
             if over and it < 3:
@@ -423,13 +453,29 @@ def run(p: np.ndarray, mm_t: np.ndarray, mm_w: np.ndarray, mm_eta: np.ndarray,
         released = -(delta_m * accel + f_grade) * ds
         if released > 0.0:
             acc[A_RELEASED] += released
+        # Held back by the battery's power limit, below the trace's tolerance?
+        if limited and inputs[k + 1, I_VREF] - v_next > trace_tol:
+            lag_s += dt_s
+        else:
+            lag_s = 0.0
         v = v_next
-    return None
+    return n_used, reason
 
 
 def allocate(n_steps: int) -> tuple[np.ndarray, np.ndarray]:
     """Output arrays for :func:`run`."""
     return np.empty((n_steps, N_CHANNELS)), np.zeros(N_ACC)
+
+
+def no_stop() -> np.ndarray:
+    """A ``stop`` array for :func:`run` that lets it run to the end of the schedule."""
+    return np.zeros(len(STOPS))
+
+
+def stop_conditions(soc_min: float, trace_tolerance_mps: float = 0.0,
+                    trace_time_s: float = 0.0) -> np.ndarray:
+    """A ``stop`` array for :func:`run` (see :data:`STOPS`)."""
+    return np.array([soc_min, trace_tolerance_mps, trace_time_s], dtype=np.float64)
 
 
 def allocate_inputs(n_steps: int) -> np.ndarray:

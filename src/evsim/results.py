@@ -65,6 +65,9 @@ class Result:
     #: Conditions of the run: ``ambient_c`` (mean), ``cabin_setpoint_c``,
     #: ``charger_efficiency``, ``dynamometer``, ``air_density_kgpm3`` (mean).
     conditions: dict[str, Any] = field(default_factory=dict)
+    #: Why the run ended (:data:`evsim.kernel.STOP_REASONS`): the end of the schedule
+    #: unless it was run with stop conditions (to depletion).
+    stop_reason: str = "end_of_schedule"
 
     def channel(self, name: str) -> np.ndarray:
         """One time series by its name in :data:`evsim.kernel.CHANNELS`."""

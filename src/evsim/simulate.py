@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -209,6 +210,61 @@ def simulate(
     Result
         Summary, time series, energy breakdown and audit.
     """
+    prep = prepare(vehicle, cycle, dt_s=dt_s, aux=aux, soc_start=soc_start,
+                   aux_power_w=aux_power_w, ambient_c=ambient_c,
+                   cabin_setpoint_c=cabin_setpoint_c, hvac=hvac)
+    return execute(prep)
+
+
+@dataclass
+class Prepared:
+    """Everything a run needs, checked and built: :func:`prepare` makes it, :func:`execute`
+    runs it. Runs that vary only a few inputs (a Monte Carlo, a replay) change copies of
+    ``inputs`` or ``params`` and execute again without rebuilding the rest."""
+
+    vehicle: Vehicle
+    cycle: Cycle
+    compiled: CompiledVehicle
+    dt_s: float
+    soc_start: float
+    time_s: np.ndarray
+    inputs: np.ndarray
+    hvac_w: np.ndarray | None
+    conditions: dict[str, Any]
+    devices: list[str]
+    device_w: float
+    aux_power_w: float
+
+    def run_kernel(self, out: np.ndarray, acc: np.ndarray, *, inputs: np.ndarray | None = None,
+                   params: np.ndarray | None = None, soc_start: float | None = None,
+                   stop: np.ndarray | None = None) -> tuple[int, int]:
+        """Run the compiled loop into ``out``/``acc`` (:func:`evsim.kernel.run`), with
+        this preparation's inputs, parameters and initial SoC unless others are given."""
+        cv = self.compiled
+        mm, im = cv.motor_map, cv.inverter_map
+        used, reason = kernel.run(
+            cv.params if params is None else params, mm.torque_nm, mm.speed_radps,
+            mm.efficiency, im.torque_nm, im.speed_radps, im.efficiency,
+            cv.no_load_speed_radps, cv.no_load_loss_w, cv.cell_soc, cv.cell_table,
+            self.inputs if inputs is None else inputs, self.device_w, self.dt_s,
+            self.soc_start if soc_start is None else float(soc_start),
+            kernel.no_stop() if stop is None else stop, out, acc)
+        return int(used), int(reason)
+
+
+def prepare(
+    vehicle: Vehicle | str,
+    cycle: Cycle | str,
+    *,
+    dt_s: float = 0.1,
+    aux: AuxSpec = None,
+    soc_start: float | None = None,
+    aux_power_w: float = 0.0,
+    ambient_c: float | None = None,
+    cabin_setpoint_c: float | None = None,
+    hvac: str = "auto",
+) -> Prepared:
+    """Check the arguments of :func:`simulate` and build the kernel's inputs."""
     v = load_vehicle(vehicle) if not isinstance(vehicle, Vehicle) else vehicle
     c = load_cycle(cycle)
     if not (isinstance(dt_s, (int, float)) and math.isfinite(dt_s)
@@ -240,12 +296,22 @@ def simulate(
     cv = v.compile()
     t, inputs, hvac_w, conditions = build_inputs(v, cv, c, float(dt_s), float(aux_power_w),
                                                  ambient_c, setpoint)
-    out, acc = kernel.allocate(t.size)
-    mm, im = cv.motor_map, cv.inverter_map
-    kernel.run(cv.params, mm.torque_nm, mm.speed_radps, mm.efficiency, im.torque_nm,
-               im.speed_radps, im.efficiency, cv.no_load_speed_radps, cv.no_load_loss_w,
-               cv.cell_soc, cv.cell_table, inputs, device_w, float(dt_s), float(soc0), out, acc)
-    return Result(vehicle=v, cycle=c, dt_s=float(dt_s), time_s=t, data=out, acc=acc,
-                  aux_devices=devices, aux_device_power_w=device_w,
-                  aux_power_w=float(aux_power_w), hvac_power_w=hvac_w,
-                  conditions=conditions)
+    return Prepared(v, c, cv, float(dt_s), float(soc0), t, inputs, hvac_w, conditions,
+                    devices, device_w, float(aux_power_w))
+
+
+def execute(prep: Prepared, *, stop: np.ndarray | None = None) -> Result:
+    """Run a :class:`Prepared` simulation and wrap its outcome.
+
+    With ``stop`` (:func:`evsim.kernel.stop_conditions`) the run may end before the
+    schedule does; the result then holds the steps run and says why it stopped.
+    """
+    out, acc = kernel.allocate(prep.time_s.size)
+    used, reason = prep.run_kernel(out, acc, stop=stop)
+    hv = prep.hvac_w
+    return Result(vehicle=prep.vehicle, cycle=prep.cycle, dt_s=prep.dt_s,
+                  time_s=prep.time_s[:used], data=out[:used], acc=acc,
+                  aux_devices=prep.devices, aux_device_power_w=prep.device_w,
+                  aux_power_w=prep.aux_power_w,
+                  hvac_power_w=None if hv is None else hv[:used],
+                  conditions=prep.conditions, stop_reason=kernel.STOP_REASONS[reason])

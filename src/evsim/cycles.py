@@ -9,6 +9,7 @@ loads as a custom cycle; time need not be evenly spaced.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from functools import cache
 from importlib import resources
@@ -120,6 +121,35 @@ class Cycle:
     def max_speed_kmh(self) -> float:
         """Top speed of the schedule [km/h]."""
         return float(np.max(self.speed_mps) * 3.6)
+
+    def repeat(self, times: int) -> Cycle:
+        """The cycle driven ``times`` times back to back, as one schedule.
+
+        Every channel (grade, extra load, ambient, battery temperature, parked) repeats
+        with the speed. Where the schedule does not end at the speed it starts with
+        (a measured trip), each repeat begins 1 s after the previous one ends, so the
+        speed ramps between them instead of jumping.
+        """
+        if not (isinstance(times, (int, np.integer)) and times >= 1):
+            raise EvsimInputError("the number of repeats must be an integer >= 1",
+                                  field="repeats", value=times)
+        times = int(times)
+        t = self.time_s - self.time_s[0]
+        seamless = bool(self.speed_mps[0] == self.speed_mps[-1])
+        period = t[-1] + (0.0 if seamless else 1.0)
+        cut = 1 if seamless else 0  # the seam point is shared when the speeds agree
+
+        def _tile(x: np.ndarray | None) -> np.ndarray | None:
+            if x is None:
+                return None
+            return np.concatenate([x] + [x[cut:]] * (times - 1))
+
+        time = np.concatenate([t] + [t[cut:] + k * period for k in range(1, times)])
+        return dataclasses.replace(
+            self, time_s=time, speed_mps=_tile(self.speed_mps), grade_pct=_tile(self.grade_pct),
+            aux_power_w=_tile(self.aux_power_w), ambient_c=_tile(self.ambient_c),
+            battery_temp_c=_tile(self.battery_temp_c), parked=_tile(self.parked),
+            title=f"{times} x {self.title or self.name}")
 
     def resample(self, dt_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Time grid at ``dt_s`` from 0 to the end, with speed and grade interpolated linearly.

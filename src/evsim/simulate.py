@@ -119,8 +119,10 @@ def build_inputs(v: Vehicle, cv: CompiledVehicle, c: Cycle, dt_s: float, aux_pow
 
     # Ambient: the cycle's trace, else the argument, else the vehicle's default.
     ambient_given = c.ambient_c is not None or ambient_c is not None
-    amb = c.resample_series(dt_s, c.ambient_c, v.environment.ambient_c
-                            if ambient_c is None else ambient_c)
+    # (a constant ambient stays a scalar: the functions of it are evaluated once)
+    amb: np.ndarray | float = (
+        c.resample_series(dt_s, c.ambient_c, 0.0) if c.ambient_c is not None
+        else float(v.environment.ambient_c if ambient_c is None else ambient_c))
     rl = v.road_load
     on_road = ambient_given and not c.dynamometer  # a dyno applies its road load as set
     if on_road:
@@ -142,12 +144,12 @@ def build_inputs(v: Vehicle, cv: CompiledVehicle, c: Cycle, dt_s: float, aux_pow
     elif ambient_given:
         cell_c = amb
     else:
-        cell_c = np.full(t.size, v.battery.reference_temperature_c)
+        cell_c = v.battery.reference_temperature_c
     inputs[:, kernel.I_RFAC] = cv.resistance_factor_at(cell_c)
 
     hvac_w = None
     if setpoint_c is not None:
-        hvac_w, _ = hvac_trace_w(v, amb, dt_s, setpoint_c, on)
+        hvac_w, _ = hvac_trace_w(v, np.broadcast_to(amb, t.shape), dt_s, setpoint_c, on)
         inputs[:, kernel.I_AUX] += hvac_w
 
     amb_mean = float(np.mean(amb))

@@ -147,7 +147,10 @@ class Battery(_Section):
     cell_voltage_max_v: Positive
     coulombic_efficiency: Fraction = 0.95
     soc_start: Annotated[float, Field(ge=0.0, le=1.0)] = 0.9
+    #: Lowest SoC the battery is used down to: a run to depletion ends there [-].
     soc_min: Annotated[float, Field(ge=0.0, lt=1.0)] = 0.0
+    #: SoC a full charge reaches (the start of the range tests) [-].
+    soc_full: Annotated[float, Field(gt=0.0, le=1.0)] = 1.0
     #: Cell resistance against temperature (``soc, temperature_c, r_dch_ohm, ...``);
     #: None keeps the cell table's resistance at every temperature.
     resistance_temperature_table: str | None = None
@@ -158,6 +161,9 @@ class Battery(_Section):
     def _window(self) -> Battery:
         if self.cell_voltage_max_v <= self.cell_voltage_min_v:
             raise ValueError("battery.cell_voltage_max_v must exceed battery.cell_voltage_min_v")
+        if self.soc_full <= self.soc_min:
+            raise ValueError(f"battery.soc_full ({self.soc_full}) must exceed battery.soc_min "
+                             f"({self.soc_min})")
         return self
 
 

@@ -210,3 +210,30 @@ def resistance_temperature_factor(temperature_c: np.ndarray | float,
     out = np.where(lo, y[0] + (inv_t - x[0]) * (y[1] - y[0]) / (x[1] - x[0]), out)
     out = np.where(hi, y[-1] + (inv_t - x[-1]) * (y[-1] - y[-2]) / (x[-1] - x[-2]), out)
     return np.exp(out)
+
+
+def stored_energy_wh(soc_grid: np.ndarray, ocv_v: np.ndarray, soc_low: float, soc_high: float,
+                     capacity_ah: float, n_cells: float) -> float:
+    """Chemical energy stored between two states of charge [W h].
+
+    ``E = N_cells * C_cell * integral(V_OC(SoC) dSoC, SoC_low..SoC_high)``: the energy
+    the open-circuit voltage delivers as eq 18 counts the charge out. With V_OC
+    interpolated linearly in the cell table (as the simulation does), the trapezoidal
+    rule on the table's points between the limits is exact.
+
+    Parameters
+    ----------
+    soc_grid, ocv_v : numpy.ndarray
+        Cell table: SoC grid [-], increasing, and open-circuit voltage [V].
+    soc_low, soc_high : float
+        The limits [-]; ``soc_low > soc_high`` gives a negative energy.
+    capacity_ah : float
+        Cell capacity C_cell [A h].
+    n_cells : float
+        Cells in the pack (series x parallel).
+    """
+    lo, hi = sorted((float(soc_low), float(soc_high)))
+    inner = soc_grid[(soc_grid > lo) & (soc_grid < hi)]
+    s = np.concatenate([[lo], inner, [hi]])
+    e = float(np.trapezoid(np.interp(s, soc_grid, ocv_v), s)) * capacity_ah * n_cells
+    return e if soc_high >= soc_low else -e

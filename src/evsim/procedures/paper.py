@@ -16,8 +16,6 @@ Test set-up, from the paper's section 3.1 where it says so, else evsim's choice:
 
 from __future__ import annotations
 
-import numpy as np
-
 from ..cycles import Cycle, load_cycle
 from ..physics.energy import consumption_wh_per_km
 from ..simulate import simulate
@@ -52,16 +50,7 @@ NEDC_SOC_START = 1.0
 
 def repeat_cycle(cycle: Cycle, times: int) -> Cycle:
     """The cycle driven ``times`` times back to back (one schedule)."""
-    t, v = cycle.time_s - cycle.time_s[0], cycle.speed_mps
-    ts, vs = [t], [v]
-    for k in range(1, times):
-        ts.append(t[1:] + k * t[-1])
-        vs.append(v[1:])
-    g = None
-    if cycle.grade_pct is not None:
-        g = np.concatenate([cycle.grade_pct] + [cycle.grade_pct[1:]] * (times - 1))
-    return Cycle(cycle.name, np.concatenate(ts), np.concatenate(vs), g, cycle.source,
-                 f"{times} x {cycle.title or cycle.name}")
+    return cycle.repeat(times)
 
 
 def _test_mass(vehicle: Vehicle, test: str) -> Vehicle:

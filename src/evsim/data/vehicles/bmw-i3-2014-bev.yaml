@@ -13,6 +13,7 @@ body:
   test_mass_kg:
     nedc: 1270.0
     epa: 1417.5
+    wltp: 1343.75
   rotating_inertia_factor: 1.072
   wheel_radius_m: 0.3498
 
@@ -30,6 +31,7 @@ road_load:
     c_lbf_per_mph2: 0.01626
 
 sources:
+  body.test_mass_kg.wltp: "GTR 15 para 3.2.25-3.2.30: mass in running order 1270 kg + 25 kg + 15 % of the maximum vehicle load, with BMW i3 (2013) technical data, permissible total weight 1620 kg: 1270 + 25 + 0.15 x (1620 - 1270 - 25) = 1343.75 kg"
   body.mass_kg: "US EPA Test Car List MY2014, BMW I3 BEV: equivalent test weight 3125 lb = 1417.5 kg"
   body.test_mass_kg.epa: "US EPA Test Car List MY2014, BMW I3 BEV: equivalent test weight 3125 lb"
   body.test_mass_kg.nedc: "BMW i3 (2013) technical data, unladen weight EU 1270 kg (DIN 1195 kg + 75 kg)"

@@ -12,6 +12,7 @@ body:
   test_mass_kg:
     nedc: 1390.0
     epa: 1420.0
+    wltp: 1463.75
   drag_coefficient: 0.30
   frontal_area_m2: 2.38
   rotating_inertia_factor: 1.15
@@ -66,6 +67,7 @@ battery:
   coulombic_efficiency: 0.95
   soc_start: 0.9
   soc_min: 0.06
+  soc_full: 1.0
   resistance_temperature_table: ../components/i3_60ah_cell_resistance_vs_temperature.csv
   reference_temperature_c: 25.0
 
@@ -130,6 +132,7 @@ charger:
     - [35.0, 0.8745]
 
 sources:
+  body.test_mass_kg.wltp: "GTR 15 para 3.2.25-3.2.30: mass in running order 1390 kg + 25 kg + 15 % of the maximum vehicle load; evsim estimate with the permissible mass taken as the DIN weight 1315 kg + 425 kg payload of the i3 (1740 kg): 1390 + 25 + 0.15 x 325 = 1463.75 kg"
   body.mass_kg: "paper Table 1, curb weight (EU)"
   body.test_mass_kg.nedc: "paper Table 1, curb weight (EU); the paper does not state the NEDC test mass"
   body.test_mass_kg.epa: "paper Table 1, curb weight (US); the paper does not state the EPA test mass"
@@ -169,7 +172,8 @@ sources:
   battery.cell_voltage_max_v: "Samsung SDI NMC cell window 2.7-4.15 V (data/components/DATA.md)"
   battery.coulombic_efficiency: "paper section 2.2.5 (Li-ion charge/discharge efficiency 95 %)"
   battery.soc_start: "evsim choice: below the 95 % regeneration cut-off, as a car whose BMS keeps a top buffer; the paper does not state it"
-  battery.soc_min: "paper section 2.1 (the range extender starts below 6 % SoC)"
+  battery.soc_min: "paper section 2.1 (the range extender starts below 6 % SoC); the usable minimum a run to depletion stops at"
+  battery.soc_full: "paper section 3.1.1 (the NEDC test starts fully charged, SoC = 1); the chemical energy 0.06..1 of the cell table is 20.3 kWh, 19.3 kWh after the 95 % discharge efficiency, against 18.8 kWh usable that BMW states for the 60 Ah pack"
   battery.resistance_temperature_table: "data/components/DATA.md: Samsung SDI 94 Ah cell DC resistance at 5/15/25/35 degC (SimSES, TU Munich), scaled by 94/60"
   battery.reference_temperature_c: "the cell table is built at 25 degC (data/components/DATA.md)"
   auxiliaries.dcdc_efficiency: "paper section 2.2.3 (90 %)"

@@ -1,0 +1,279 @@
+"""Range to depletion: a cycle or trip driven again and again until the battery is used up.
+
+The schedule is repeated back to back from a start SoC (by default a full charge,
+``battery.soc_full``) and simulated as one run, so that the open-circuit voltage and
+the cell resistance follow the falling SoC. The run stops at the first of:
+
+* ``soc_min``: the SoC is down to the usable minimum (``battery.soc_min``; 6 % for
+  the i3 REx, where its range extender starts);
+* ``cannot_follow_trace``: the battery's power limit (its cut-off voltage) holds the
+  car more than :data:`TRACE_TOLERANCE_KMH` below the schedule for
+  :data:`TRACE_TIME_S` on end. A car too weak for a cycle at full charge is not
+  stopped by this: the lag must come from the battery's limit;
+* ``end_of_schedule``: ``max_repeats`` repeats were driven without depleting the
+  battery (a schedule that gains energy, downhill).
+
+Energy closure: the chemical energy drawn at the open-circuit voltage (``used``),
+plus what the cell stores between the final SoC and the minimum (``remaining``),
+equals the energy stored between the start SoC and the minimum (``usable``,
+:func:`evsim.physics.battery.stored_energy_wh`). The battery's terminal energy is
+``used`` less its internal losses (the 95 % discharge efficiency and the I^2 R of
+the Thevenin circuit).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from . import kernel
+from .cycles import Cycle, load_cycle
+from .errors import EvsimInputError
+from .physics.battery import stored_energy_wh
+from .results import J_PER_WH, Result
+from .simulate import AuxSpec, Prepared, execute, prepare
+from .vehicle import Vehicle, load_vehicle
+
+#: Speed tolerance below the trace [km/h]: the +-2 km/h band of UN R101 / GTR 15 and
+#: 40 CFR 86.115.
+TRACE_TOLERANCE_KMH = 2.0
+#: How long the battery-limited car may stay below that band before the run ends [s]:
+#: GTR 15 Annex 8 ends a consecutive-cycle test when the trace cannot be followed for
+#: 4 consecutive seconds.
+TRACE_TIME_S = 4.0
+#: Most repeats of a schedule in one run.
+MAX_REPEATS = 400
+M_PER_MI = 1609.344
+
+
+def depletion_stop(soc_min: float) -> np.ndarray:
+    """The kernel's stop conditions for a run to depletion."""
+    return kernel.stop_conditions(soc_min, TRACE_TOLERANCE_KMH / 3.6, TRACE_TIME_S)
+
+
+@dataclass
+class RangeResult:
+    """A run to depletion (:func:`range_to_depletion`).
+
+    Attributes
+    ----------
+    result : Result
+        The simulation of the repeated schedule, up to where it stopped.
+    cycle : Cycle
+        The schedule that was repeated (one pass).
+    soc_min : float
+        The usable minimum SoC [-].
+    repeats_scheduled : int
+        Repeats in the schedule that was run (the run may stop before their end).
+    """
+
+    result: Result
+    cycle: Cycle
+    soc_min: float
+    repeats_scheduled: int
+
+    @property
+    def stop_reason(self) -> str:
+        """Why the run ended: ``soc_min``, ``cannot_follow_trace`` or ``end_of_schedule``."""
+        return self.result.stop_reason
+
+    @property
+    def distance_km(self) -> float:
+        """The range: distance driven until the run stopped [km]."""
+        return self.result.distance_km
+
+    @property
+    def soc_start(self) -> float:
+        return float(self.result.channel("soc")[0])
+
+    @property
+    def soc_end(self) -> float:
+        return float(self.result.channel("soc")[-1])
+
+    def _stored_wh(self, soc_low: float, soc_high: float) -> float:
+        v = self.result.vehicle
+        cv = v.compile()
+        b = v.battery
+        return stored_energy_wh(cv.cell_soc, cv.cell_table[:, 0], soc_low, soc_high,
+                                b.cell_capacity_ah, b.cells_series * b.cells_parallel)
+
+    @property
+    def usable_energy_wh(self) -> float:
+        """Chemical energy stored between the start SoC and the minimum [W h]."""
+        return self._stored_wh(self.soc_min, self.soc_start)
+
+    @property
+    def used_energy_wh(self) -> float:
+        """Chemical energy drawn over the run (terminal energy plus internal losses) [W h]."""
+        return float(self.result.acc[kernel.A_CHEM] / J_PER_WH)
+
+    @property
+    def remaining_energy_wh(self) -> float:
+        """Chemical energy left above the minimum at the end [W h] (slightly negative when
+        the last step went just below it)."""
+        return self._stored_wh(self.soc_min, self.soc_end)
+
+    @property
+    def energy_closure_pct(self) -> float:
+        """``100 (used + remaining - usable) / usable`` [%]."""
+        u = self.usable_energy_wh
+        return 100.0 * (self.used_energy_wh + self.remaining_energy_wh - u) / u
+
+    @property
+    def summary(self) -> dict[str, Any]:
+        s = self.result.summary
+        d = self.distance_km
+        wall = s["wall_energy_wh"]
+        one = self.cycle.distance_km
+        return {
+            "vehicle": s["vehicle"],
+            "cycle": self.cycle.name,
+            "dt_s": s["dt_s"],
+            "stop_reason": self.stop_reason,
+            "range_km": d,
+            "range_mi": d * 1000.0 / M_PER_MI,
+            "duration_s": s["duration_s"],
+            "cycles_driven": d / one if one > 0 else None,
+            "soc_start": self.soc_start,
+            "soc_end": self.soc_end,
+            "soc_min": self.soc_min,
+            "battery_energy_wh": s["battery_energy_wh"],
+            "consumption_wh_per_km": s["consumption_wh_per_km"],
+            "usable_energy_wh": self.usable_energy_wh,
+            "used_energy_wh": self.used_energy_wh,
+            "remaining_energy_wh": self.remaining_energy_wh,
+            "battery_losses_wh": self.used_energy_wh - s["battery_energy_wh"],
+            "energy_closure_pct": self.energy_closure_pct,
+            "charger_efficiency": s["charger_efficiency"],
+            "wall_energy_wh": wall,
+            "wall_wh_per_km": wall / d if wall is not None and d > 0 else None,
+            "ambient_c": s["ambient_c"],
+            "aux_devices": s["aux_devices"],
+            "aux_extra_power_w": s["aux_extra_power_w"],
+            "base_load_w": s["base_load_w"],
+            "max_speed_error_kmh": s["max_speed_error_kmh"],
+        }
+
+
+def _check_soc(value: float, field: str) -> float:
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and 0.0 <= value <= 1.0):
+        raise EvsimInputError("must be a state of charge within 0..1", field=field, value=value)
+    return float(value)
+
+
+def repeats_needed(usable_wh: float, energy_per_pass_wh: float, max_repeats: int) -> int:
+    """A first guess of the repeats a run to depletion needs: the usable energy over one
+    pass's terminal energy, with a 25 % margin (the battery's losses grow as it
+    empties), at least 1 and at most ``max_repeats``."""
+    if energy_per_pass_wh <= 0.0:
+        return max_repeats
+    return int(min(max(math.ceil(1.25 * usable_wh / energy_per_pass_wh) + 1, 1), max_repeats))
+
+
+def prepare_depletion(
+    vehicle: Vehicle | str,
+    cycle: Cycle | str,
+    *,
+    soc_start: float | None = None,
+    soc_min: float | None = None,
+    dt_s: float = 0.1,
+    aux: AuxSpec = None,
+    aux_power_w: float = 0.0,
+    ambient_c: float | None = None,
+    cabin_setpoint_c: float | None = None,
+    hvac: str = "auto",
+    on_road: bool = False,
+    repeats: int | None = None,
+    max_repeats: int = MAX_REPEATS,
+) -> tuple[Prepared, Cycle, float]:
+    """Check the arguments of :func:`range_to_depletion` and prepare the repeated run.
+
+    Returns the prepared run, the one-pass cycle and the minimum SoC. Without
+    ``repeats``, one pass is simulated first to guess how many the run needs
+    (:func:`repeats_needed`).
+    """
+    v = load_vehicle(vehicle) if not isinstance(vehicle, Vehicle) else vehicle
+    c = load_cycle(cycle)
+    if on_road:
+        c = dataclasses.replace(c, dynamometer=False)
+    soc0 = _check_soc(v.battery.soc_full if soc_start is None else soc_start, "soc_start")
+    smin = _check_soc(v.battery.soc_min if soc_min is None else soc_min, "soc_min")
+    if soc0 <= smin:
+        raise EvsimInputError(f"the start SoC must be above the usable minimum ({smin:g})",
+                              field="soc_start", value=soc0)
+    if not (isinstance(max_repeats, int) and max_repeats >= 1):
+        raise EvsimInputError("must be an integer >= 1", field="max_repeats", value=max_repeats)
+    kw: dict[str, Any] = dict(dt_s=dt_s, aux=aux, soc_start=soc0, aux_power_w=aux_power_w,
+                              ambient_c=ambient_c, cabin_setpoint_c=cabin_setpoint_c, hvac=hvac)
+    if repeats is None:
+        one = execute(prepare(v, c, **kw))
+        cv = v.compile()
+        b = v.battery
+        usable = stored_energy_wh(cv.cell_soc, cv.cell_table[:, 0], smin, soc0,
+                                  b.cell_capacity_ah, b.cells_series * b.cells_parallel)
+        repeats = repeats_needed(usable, one.battery_energy_wh, max_repeats)
+    return prepare(v, c.repeat(min(repeats, max_repeats)), **kw), c, smin
+
+
+def range_to_depletion(
+    vehicle: Vehicle | str,
+    cycle: Cycle | str,
+    *,
+    soc_start: float | None = None,
+    soc_min: float | None = None,
+    dt_s: float = 0.1,
+    aux: AuxSpec = None,
+    aux_power_w: float = 0.0,
+    ambient_c: float | None = None,
+    cabin_setpoint_c: float | None = None,
+    hvac: str = "auto",
+    on_road: bool = False,
+    max_repeats: int = MAX_REPEATS,
+) -> RangeResult:
+    """Drive a cycle or trip repeatedly from ``soc_start`` until the battery is depleted.
+
+    Parameters
+    ----------
+    vehicle, cycle
+        As for :func:`evsim.simulate`; ``cycle`` may be a measured trip's file.
+    soc_start : float, optional
+        Start SoC [-]; default the vehicle's full charge, ``battery.soc_full``.
+    soc_min : float, optional
+        Usable minimum SoC [-]; default ``battery.soc_min``.
+    dt_s, aux, aux_power_w, ambient_c, cabin_setpoint_c, hvac
+        As for :func:`evsim.simulate`.
+    on_road : bool, default False
+        Drive a dynamometer schedule as if on the road: the air density and the tyres
+        then follow the ambient temperature.
+    max_repeats : int
+        Most repeats of the schedule.
+
+    Returns
+    -------
+    RangeResult
+        The range, the energy used and remaining, and why the run stopped.
+    """
+    prep, one, smin = prepare_depletion(
+        vehicle, cycle, soc_start=soc_start, soc_min=soc_min, dt_s=dt_s, aux=aux,
+        aux_power_w=aux_power_w, ambient_c=ambient_c, cabin_setpoint_c=cabin_setpoint_c,
+        hvac=hvac, on_road=on_road, max_repeats=max_repeats)
+    stop = depletion_stop(smin)
+    n = _repeats_of(prep, one)
+    while True:
+        res = execute(prep, stop=stop)
+        if res.stop_reason != "end_of_schedule" or n >= max_repeats:
+            return RangeResult(res, one, smin, n)
+        n = min(2 * n, max_repeats)
+        prep, _, _ = prepare_depletion(
+            prep.vehicle, one, soc_start=prep.soc_start, soc_min=smin, dt_s=dt_s, aux=aux,
+            aux_power_w=aux_power_w, ambient_c=ambient_c, cabin_setpoint_c=cabin_setpoint_c,
+            hvac=hvac, on_road=on_road, repeats=n, max_repeats=max_repeats)
+
+
+def _repeats_of(prep: Prepared, one: Cycle) -> int:
+    """How many passes of ``one`` the prepared schedule holds."""
+    return max(1, round(prep.cycle.duration_s / max(one.duration_s, 1e-9)))

@@ -61,3 +61,43 @@ def five_cycle(ftp: float, us06: float, sc03: float, hwfet: float) -> dict[str, 
     hfc = highway_fc(hrf)
     return {"city_running": 1.0 / crf, "city_fc": cfc, "highway_running": 1.0 / hrf,
             "highway_fc": hfc, "combined_fc": combined_fc(cfc, hfc)}
+
+
+# ---------------------------------------------------------------------------
+# The 2-cycle method for battery electric vehicles (40 CFR 600.116-12 (a), SAE J1634)
+
+#: Energy of one US gallon of gasoline, as EPA counts it for MPGe [kW h] (40 CFR 600.002).
+KWH_PER_GALLON_EQUIVALENT = 33.705
+#: The 2-cycle adjustment: label fuel economy and range are 0.7 x the raw dynamometer
+#: figures (40 CFR 600.116-12 (a), the optional 0.7 factor for EVs).
+TWO_CYCLE_FACTOR = 0.7
+#: City share of the combined figures (40 CFR 600.210-12).
+CITY_SHARE = 0.55
+M_PER_MI = 1609.344
+
+
+def mpge(kwh_per_mi: float) -> float:
+    """Miles per gallon equivalent: ``33.705 / (kW h/mi)`` [mi/gal] (40 CFR 600.002)."""
+    return KWH_PER_GALLON_EQUIVALENT / kwh_per_mi
+
+
+def kwh_per_mi(wh_per_km: float) -> float:
+    """Consumption [kW h/mi] from [W h/km]: ``x * 1.609344 / 1000``."""
+    return wh_per_km * M_PER_MI / 1e6
+
+
+def adjusted_consumption(raw: float, factor: float = TWO_CYCLE_FACTOR) -> float:
+    """Label consumption from the raw dynamometer one: ``raw / 0.7`` (any unit)."""
+    return raw / factor
+
+
+def adjusted_range(raw: float, factor: float = TWO_CYCLE_FACTOR) -> float:
+    """Label range from the raw dynamometer one: ``0.7 * raw`` (any unit)."""
+    return raw * factor
+
+
+def combined(city: float, highway: float, city_share: float = CITY_SHARE) -> float:
+    """The 55/45 city/highway weighting of consumption or range:
+    ``0.55 city + 0.45 highway`` (weight consumptions, not MPGe, which combine
+    harmonically)."""
+    return city_share * city + (1.0 - city_share) * highway

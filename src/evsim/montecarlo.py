@@ -1,0 +1,437 @@
+"""Range with uncertainty: Monte Carlo over the inputs a range estimate cannot know.
+
+A point estimate drives the cycle or trip to depletion (:mod:`evsim.depletion`) with
+every uncertain input at its nominal value. Each sample draws a perturbation of six
+inputs from the distributions of an :class:`UncertaintySpec` (shipped defaults in
+``data/uncertainty/range-default.yaml``, each with its reasoning) and drives to
+depletion again:
+
+=================  ========  ================================================
+input              kind      applied as
+=================  ========  ================================================
+``aux_power_w``    additive  extra HV load [W] while the car is on (total >= 0)
+``ambient_c``      additive  ambient temperature [K]: air density, tyres, cell
+                             resistance, charger, climate control
+``payload_kg``     additive  mass [kg]
+``rolling_scale``  factor    rolling resistance (tyre and road condition)
+``speed_scale``    factor    the whole speed trace (driving style)
+``aggressiveness`` factor    speed fluctuations about a 20 s moving average
+                             (harder acceleration and braking above 1)
+=================  ========  ================================================
+
+Range runs are on the road: the cycle's air density and tyres follow the ambient
+temperature (a dynamometer schedule is driven as a route). The P10, P50 and P90 of
+the sampled ranges form the band.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+import time
+from collections.abc import Mapping
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from . import kernel
+from .cycles import Cycle
+from .depletion import MAX_REPEATS, depletion_stop, prepare_depletion, range_to_depletion
+from .errors import EvsimInputError
+from .simulate import AMBIENT_RANGE_C, AuxSpec, Prepared, build_inputs
+from .vehicle import P_MASS, Vehicle, load_vehicle
+
+#: Uncertain inputs: name -> (additive or factor, nominal of the perturbation).
+INPUTS: dict[str, str] = {
+    "aux_power_w": "additive", "ambient_c": "additive", "payload_kg": "additive",
+    "rolling_scale": "factor", "speed_scale": "factor", "aggressiveness": "factor",
+}
+#: Moving-average window of the aggressiveness transform [s].
+STYLE_WINDOW_S = 20.0
+#: Time step of range runs [s]: the UDDS range at 0.2 s is within 0.02 % of 0.1 s.
+RANGE_DT_S = 0.2
+
+
+class Distribution(BaseModel):
+    """One input's distribution (see ``data/uncertainty/range-default.yaml``)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    distribution: Literal["normal", "lognormal", "uniform", "triangular", "fixed"]
+    mean: float | None = None
+    sd: float | None = Field(default=None, ge=0.0)
+    median: float | None = Field(default=None, gt=0.0)
+    sigma: float | None = Field(default=None, ge=0.0)
+    low: float | None = None
+    mode: float | None = None
+    high: float | None = None
+    value: float | None = None
+    min: float | None = None
+    max: float | None = None
+    source: str = ""
+
+    @model_validator(mode="after")
+    def _params(self) -> Distribution:
+        need = {"normal": ("mean", "sd"), "lognormal": ("median", "sigma"),
+                "uniform": ("low", "high"), "triangular": ("low", "mode", "high"),
+                "fixed": ("value",)}[self.distribution]
+        missing = [k for k in need if getattr(self, k) is None]
+        if missing:
+            raise ValueError(f"a {self.distribution} distribution needs {', '.join(missing)}")
+        if self.distribution in ("uniform", "triangular") and not (
+                self.low <= (self.mode if self.mode is not None else self.low) <= self.high):
+            raise ValueError("needs low <= mode <= high")
+        if self.min is not None and self.max is not None and self.min > self.max:
+            raise ValueError("min exceeds max")
+        return self
+
+    @property
+    def centre(self) -> float:
+        """The value the spreads are taken about (mean, median, mode, mid-range, value)."""
+        d = self.distribution
+        if d == "normal":
+            return float(self.mean)
+        if d == "lognormal":
+            return float(self.median)
+        if d == "triangular":
+            return float(self.mode)
+        if d == "uniform":
+            return 0.5 * (self.low + self.high)
+        return float(self.value)
+
+    def scaled(self, k: float) -> Distribution:
+        """The same distribution with its spread times ``k`` about its centre."""
+        c = self.centre
+        upd: dict[str, Any] = {}
+        if self.sd is not None:
+            upd["sd"] = self.sd * k
+        if self.sigma is not None:
+            upd["sigma"] = self.sigma * k
+        for name in ("low", "high"):
+            x = getattr(self, name)
+            if x is not None:
+                upd[name] = c + k * (x - c)
+        if self.distribution == "triangular":
+            upd["mode"] = c
+        return self.model_copy(update=upd)
+
+    def sample(self, rng: np.random.Generator, n: int) -> np.ndarray:
+        """``n`` draws, clipped to ``min``/``max``."""
+        d = self.distribution
+        if d == "normal":
+            x = rng.normal(self.mean, self.sd, n)
+        elif d == "lognormal":
+            x = self.median * np.exp(rng.normal(0.0, self.sigma, n))
+        elif d == "uniform":
+            x = rng.uniform(self.low, self.high, n)
+        elif d == "triangular":
+            x = (rng.triangular(self.low, self.mode, self.high, n) if self.high > self.low
+                 else np.full(n, self.low))
+        else:
+            x = np.full(n, float(self.value))
+        lo = -np.inf if self.min is None else self.min
+        hi = np.inf if self.max is None else self.max
+        return np.clip(x, lo, hi)
+
+
+class UncertaintySpec(BaseModel):
+    """The distributions of the six uncertain inputs (:data:`INPUTS`)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    aux_power_w: Distribution
+    ambient_c: Distribution
+    payload_kg: Distribution
+    rolling_scale: Distribution
+    speed_scale: Distribution
+    aggressiveness: Distribution
+
+    def scaled(self, k: float) -> UncertaintySpec:
+        """Every spread times ``k`` (0: no uncertainty)."""
+        return UncertaintySpec(**{n: getattr(self, n).scaled(k) for n in INPUTS})
+
+    def nominal(self) -> dict[str, float]:
+        """The perturbation every input takes in the point estimate: 0 or 1."""
+        return {n: (0.0 if kind == "additive" else 1.0) for n, kind in INPUTS.items()}
+
+
+def default_uncertainty_path() -> Path:
+    """The shipped distributions file."""
+    return Path(str(resources.files("evsim") / "data" / "uncertainty" / "range-default.yaml"))
+
+
+def load_uncertainty(path: str | Path | None = None) -> UncertaintySpec:
+    """The default distributions, with the entries of ``path`` (YAML) replacing theirs."""
+    base = yaml.safe_load(default_uncertainty_path().read_text(encoding="utf-8"))
+    if path is not None:
+        p = Path(path)
+        try:
+            user = yaml.safe_load(p.read_text(encoding="utf-8"))
+        except FileNotFoundError:
+            raise EvsimInputError("file not found", source=str(p), field="--uncertainty") from None
+        except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
+            raise EvsimInputError(f"not a readable YAML file ({type(exc).__name__})",
+                                  source=str(p), field="--uncertainty") from None
+        if not isinstance(user, Mapping) or not user:
+            raise EvsimInputError("expected a mapping of input names to distributions",
+                                  source=str(p), field="--uncertainty")
+        for k, val in user.items():
+            if k not in INPUTS:
+                raise EvsimInputError(f"unknown input (expected one of {', '.join(INPUTS)})",
+                                      source=str(p), field=str(k))
+            base[k] = val
+    try:
+        return UncertaintySpec(**base)
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        where = ".".join(str(x) for x in err["loc"])
+        raise EvsimInputError(err["msg"], source=str(path or default_uncertainty_path()),
+                              field=where, value=err.get("input")) from None
+
+
+def style_speed_mps(time_s: np.ndarray, speed_mps: np.ndarray, speed_scale: float,
+                    aggressiveness: float, window_s: float = STYLE_WINDOW_S) -> np.ndarray:
+    """A speed trace driven in another style.
+
+    ``v' = s * (v_bar + a * (v - v_bar))``, where ``v_bar`` is the centred moving
+    average of ``v`` over ``window_s``, ``s`` the speed scale and ``a`` the
+    aggressiveness; clipped at 0, and 0 wherever the trace stands still (stops stay
+    stops). ``a = 1, s = 1`` gives the trace back.
+
+    Parameters
+    ----------
+    time_s, speed_mps : numpy.ndarray
+        The trace [s], [m/s].
+    speed_scale, aggressiveness : float
+        Factors [-].
+    window_s : float
+        Averaging window [s].
+    """
+    v = np.asarray(speed_mps, dtype=np.float64)
+    if aggressiveness == 1.0:
+        out = speed_scale * v
+    else:
+        grid = np.arange(time_s[0], time_s[-1] + 0.5, 1.0)
+        vg = np.interp(grid, time_s, v)
+        w = max(round(window_s), 1)
+        pad = np.pad(vg, (w // 2, w - 1 - w // 2), mode="edge")
+        vbar = np.interp(time_s, grid, np.convolve(pad, np.ones(w) / w, mode="valid"))
+        out = speed_scale * (vbar + aggressiveness * (v - vbar))
+    return np.where(v > 0.0, np.maximum(out, 0.0), 0.0)
+
+
+@dataclass
+class Scenario:
+    """What the samples share: the vehicle, the one-pass route and the run settings."""
+
+    vehicle: Vehicle
+    one: Cycle
+    soc_start: float
+    soc_min: float
+    dt_s: float
+    aux_power_w: float
+    ambient_c: float
+    cabin_setpoint_c: float | None
+    repeats: int
+    base: Prepared
+
+    def run(self, x: Mapping[str, float], out: np.ndarray, acc: np.ndarray
+            ) -> tuple[float, float, int, str]:
+        """Drive to depletion with perturbation ``x``; returns range [km], terminal
+        energy [W h], steps and the stop reason."""
+        c = self.one
+        v = style_speed_mps(c.time_s, c.speed_mps, x["speed_scale"], x["aggressiveness"])
+        amb_trace = None if c.ambient_c is None else c.ambient_c + x["ambient_c"]
+        c2 = dataclasses.replace(c, speed_mps=v, ambient_c=amb_trace).repeat(self.repeats)
+        lo, hi = AMBIENT_RANGE_C
+        amb = min(max(self.ambient_c + x["ambient_c"], lo), hi)
+        aux = max(self.aux_power_w + x["aux_power_w"], 0.0)
+        cv = self.base.compiled
+        _, inputs, _, _ = build_inputs(self.vehicle, cv, c2, self.dt_s, aux, amb,
+                                       self.cabin_setpoint_c)
+        inputs[:, kernel.I_ROLL] *= x["rolling_scale"]
+        params = cv.params.copy()
+        params[P_MASS] += x["payload_kg"]
+        n = inputs.shape[0]
+        if out.shape[0] < n:
+            out = np.empty((n, kernel.N_CHANNELS))
+        used, reason = self.base.run_kernel(out[:n], acc, inputs=inputs, params=params,
+                                            stop=depletion_stop(self.soc_min))
+        p_bat = out[:used - 1, kernel.CHANNELS.index("battery_power_w")]
+        energy_wh = float(np.sum(p_bat) * self.dt_s / 3600.0)
+        return (float(acc[kernel.A_DIST] / 1000.0), energy_wh, used,
+                kernel.STOP_REASONS[reason])
+
+
+@dataclass
+class RangeDistribution:
+    """Point estimate and Monte Carlo band of a range (:func:`range_uncertainty`)."""
+
+    vehicle: str
+    cycle: str
+    soc_start: float
+    soc_min: float
+    dt_s: float
+    #: The point estimate: :attr:`evsim.depletion.RangeResult.summary`.
+    point: dict[str, Any]
+    samples: dict[str, np.ndarray]
+    range_km: np.ndarray
+    energy_wh: np.ndarray
+    stop_reasons: list[str]
+    spec: UncertaintySpec
+    seed: int | None
+    wall_time_s: float
+    extras: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def point_km(self) -> float:
+        """The point estimate of the range [km]."""
+        return float(self.point["range_km"])
+
+    def percentile(self, q: float) -> float:
+        """A percentile of the sampled range [km]."""
+        return float(np.percentile(self.range_km, q)) if self.range_km.size else math.nan
+
+    @property
+    def summary(self) -> dict[str, Any]:
+        mi = 1000.0 / 1609.344
+        p10, p50, p90 = (self.percentile(q) for q in (10, 50, 90))
+        cons = np.divide(self.energy_wh, self.range_km, out=np.full_like(self.energy_wh, np.nan),
+                         where=self.range_km > 0)
+        reasons = {r: self.stop_reasons.count(r) for r in sorted(set(self.stop_reasons))}
+        return {
+            "vehicle": self.vehicle,
+            "cycle": self.cycle,
+            "soc_start": self.soc_start,
+            "soc_min": self.soc_min,
+            "dt_s": self.dt_s,
+            "samples": int(self.range_km.size),
+            "seed": self.seed,
+            "point": self.point,
+            "range_km": {"point": self.point_km, "p10": p10, "p50": p50, "p90": p90,
+                         "mean": float(np.mean(self.range_km)) if self.range_km.size else None,
+                         "sd": float(np.std(self.range_km)) if self.range_km.size else None},
+            "range_mi": {"point": self.point_km * mi, "p10": p10 * mi, "p50": p50 * mi,
+                         "p90": p90 * mi},
+            "consumption_wh_per_km": {
+                "point": self.point["consumption_wh_per_km"],
+                "p10": float(np.nanpercentile(cons, 10)) if cons.size else None,
+                "p50": float(np.nanpercentile(cons, 50)) if cons.size else None,
+                "p90": float(np.nanpercentile(cons, 90)) if cons.size else None},
+            "stop_reasons": reasons,
+            "wall_time_s": self.wall_time_s,
+            "distributions": self.spec.model_dump(exclude_none=True),
+            **self.extras,
+        }
+
+    def to_pandas(self) -> Any:
+        """One row per sample: the perturbations drawn, the range and the energy."""
+        import pandas as pd
+
+        df = pd.DataFrame({k: v for k, v in self.samples.items()})
+        df["range_km"] = self.range_km
+        df["battery_energy_wh"] = self.energy_wh
+        df["stop_reason"] = self.stop_reasons
+        return df
+
+
+def range_uncertainty(
+    vehicle: Vehicle | str,
+    cycle: Cycle | str,
+    *,
+    samples: int = 1000,
+    seed: int | None = None,
+    spec: UncertaintySpec | None = None,
+    soc_start: float | None = None,
+    dt_s: float = RANGE_DT_S,
+    aux: AuxSpec = None,
+    aux_power_w: float = 0.0,
+    ambient_c: float | None = None,
+    cabin_setpoint_c: float | None = None,
+    workers: int | None = None,
+) -> RangeDistribution:
+    """Range to depletion with a Monte Carlo band (module docstring).
+
+    Parameters
+    ----------
+    vehicle, cycle
+        As for :func:`evsim.depletion.range_to_depletion` (the cycle is driven on the
+        road).
+    samples : int, default 1000
+        Monte Carlo samples (0: the point estimate alone).
+    seed : int, optional
+        Seed of the random generator (numpy PCG64), for a reproducible band.
+    spec : UncertaintySpec, optional
+        The distributions; default :func:`load_uncertainty`.
+    soc_start, aux, aux_power_w, cabin_setpoint_c
+        The nominal run.
+    ambient_c : float, optional
+        Nominal ambient [degC]; default the vehicle's ``environment.ambient_c``.
+    dt_s : float
+        Time step [s].
+    workers : int, optional
+        Threads running samples (default: the CPU count); the compiled loop runs
+        without the interpreter lock.
+    """
+    t0 = time.perf_counter()
+    if not (isinstance(samples, int) and 0 <= samples <= 1_000_000):
+        raise EvsimInputError("must be an integer in 0..1000000", field="samples", value=samples)
+    v = load_vehicle(vehicle) if not isinstance(vehicle, Vehicle) else vehicle
+    spec = load_uncertainty() if spec is None else spec
+    amb = float(v.environment.ambient_c if ambient_c is None else ambient_c)
+    det = range_to_depletion(v, cycle, soc_start=soc_start, dt_s=dt_s, aux=aux,
+                             aux_power_w=aux_power_w, ambient_c=amb,
+                             cabin_setpoint_c=cabin_setpoint_c, on_road=True)
+    one, smin = det.cycle, det.soc_min
+    # Repeats: what the point estimate needed, with room for the samples' spread (a
+    # sample that needs more is run again with twice as many).
+    passes = det.distance_km / max(one.distance_km, 1e-9)
+    reps = int(min(max(math.ceil(1.3 * passes) + 1, 2), MAX_REPEATS))
+    prep, _, _ = prepare_depletion(v, one, soc_start=det.soc_start, soc_min=smin, dt_s=dt_s,
+                                   aux=aux, aux_power_w=aux_power_w, ambient_c=amb,
+                                   cabin_setpoint_c=cabin_setpoint_c, repeats=reps)
+    sc = Scenario(v, one, prep.soc_start, smin, prep.dt_s, float(aux_power_w), amb,
+                  cabin_setpoint_c, reps, prep)
+    rng = np.random.default_rng(seed)
+    draws = {n: getattr(spec, n).sample(rng, samples) for n in INPUTS}
+    rows = [{n: float(draws[n][i]) for n in INPUTS} for i in range(samples)]
+    n_workers = max(1, min(workers or os.cpu_count() or 1, max(samples, 1)))
+
+    def _chunk(idx: range) -> list[tuple[float, float, int, str]]:
+        out, acc = kernel.allocate(prep.time_s.size)
+        res = []
+        for i in idx:
+            r = sc.run(rows[i], out, acc)
+            wide = sc
+            while r[3] == "end_of_schedule" and wide.repeats < MAX_REPEATS:
+                # a long one: more repeats
+                wide = dataclasses.replace(wide, repeats=min(2 * wide.repeats, MAX_REPEATS))
+                r = wide.run(rows[i], np.empty((0, kernel.N_CHANNELS)), acc)
+            res.append(r)
+        return res
+
+    chunks = [range(k, samples, n_workers) for k in range(n_workers)]
+    with ThreadPoolExecutor(max_workers=n_workers) as pool:
+        parts = list(pool.map(_chunk, chunks))
+    results: list[tuple[float, float, int, str] | None] = [None] * samples
+    for idx, part in zip(chunks, parts, strict=True):
+        for i, r in zip(idx, part, strict=True):
+            results[i] = r
+    done = [r for r in results if r is not None]
+    return RangeDistribution(
+        vehicle=v.name, cycle=one.name, soc_start=prep.soc_start, soc_min=smin,
+        dt_s=prep.dt_s, point=det.summary, samples=draws,
+        range_km=np.array([r[0] for r in done]), energy_wh=np.array([r[1] for r in done]),
+        stop_reasons=[r[3] for r in done], spec=spec, seed=seed,
+        wall_time_s=time.perf_counter() - t0,
+        extras={"ambient_c": amb, "aux_extra_power_w": float(aux_power_w),
+                "aux_devices": list(prep.devices), "cabin_setpoint_c": cabin_setpoint_c,
+                "workers": n_workers})
+

@@ -23,7 +23,7 @@ import numpy as np
 from .errors import EvsimInputError
 from .io import Trip, read_trip
 from .results import Result
-from .simulate import simulate
+from .simulate import Prepared, execute, prepare
 from .vehicle import Vehicle
 
 
@@ -155,20 +155,32 @@ def load_trips(files: Iterable[str | Path], phases: Sequence[int] | None = None)
     return trips
 
 
+def trip_vehicle(vehicle: Vehicle, trip: Trip) -> Vehicle:
+    """The vehicle as it drove the trip: any extra payload the trip's notes state
+    (``meta["extra_payload_kg"]``) added to its mass."""
+    payload = trip.meta.get("extra_payload_kg")
+    if payload:  # a payload the trip's notes state rides on top of the vehicle's mass
+        return vehicle.with_overrides({"body.mass_kg": vehicle.body.mass_kg + payload})
+    return vehicle
+
+
+def prepare_trip(vehicle: Vehicle, trip: Trip, opts: SimOptions) -> Prepared:
+    """The run of :func:`simulate_trip`, prepared (:func:`evsim.simulate.prepare`) but
+    not executed."""
+    soc0 = None
+    if trip.soc is not None:
+        soc0 = float(np.clip(trip.soc[0], 0.0, 1.0))
+    return prepare(trip_vehicle(vehicle, trip), trip.to_cycle(), dt_s=opts.dt_s,
+                   soc_start=soc0, ambient_c=opts.ambient_c,
+                   cabin_setpoint_c=opts.cabin_setpoint_c, hvac=opts.hvac)
+
+
 def simulate_trip(vehicle: Vehicle, trip: Trip, opts: SimOptions) -> Result:
     """Simulate a measured trip: its speed, grade, ambient and measured extra load, from
     its measured initial state of charge (measured climate power: see
     :func:`evsim.simulate`), with any extra payload its notes state
     (``meta["extra_payload_kg"]``) added to the vehicle's mass."""
-    soc0 = None
-    if trip.soc is not None:
-        soc0 = float(np.clip(trip.soc[0], 0.0, 1.0))
-    payload = trip.meta.get("extra_payload_kg")
-    if payload:  # a payload the trip's notes state rides on top of the vehicle's mass
-        vehicle = vehicle.with_overrides({"body.mass_kg": vehicle.body.mass_kg + payload})
-    return simulate(vehicle, trip.to_cycle(), dt_s=opts.dt_s, soc_start=soc0,
-                    ambient_c=opts.ambient_c, cabin_setpoint_c=opts.cabin_setpoint_c,
-                    hvac=opts.hvac)
+    return execute(prepare_trip(vehicle, trip, opts))
 
 
 def compare(vehicle: Vehicle, trips: Iterable[Trip], opts: SimOptions) -> list[Comparison]:

@@ -33,6 +33,16 @@ def _float_arg(text: str, what: str) -> float:
     return x
 
 
+def _int_arg(text: str, what: str, lo: int, hi: int) -> int:
+    try:
+        x = int(text)
+    except ValueError:
+        raise EvsimInputError("not an integer", field=what, value=text) from None
+    if not lo <= x <= hi:
+        raise EvsimInputError(f"must be within {lo}..{hi}", field=what, value=text)
+    return x
+
+
 def _parse_set(items: list[str]) -> dict[str, Any]:
     import yaml
 
@@ -289,6 +299,28 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_estimate(args: argparse.Namespace) -> int:
+    from .estimation import check_every, replay
+    from .simulate import DT_MAX_S, DT_MIN_S
+    from .validation import load_trips
+
+    vehicle = _vehicle_from_args(args)
+    opts = _sim_options(args)
+    every = _float_arg(args.every, "--every")
+    plot_fmt = _check_output(args.plot, "--plot", PLOT_FORMATS) if args.plot else ""
+    (trip,) = load_trips([args.file], opts.phases)
+    if DT_MIN_S <= opts.dt_s <= DT_MAX_S:  # else the simulation reports the time step
+        check_every(every, opts.dt_s, trip.duration_s, field="--every")
+    est = replay(vehicle, trip, opts, every_s=every)
+    if args.plot:
+        _write_all_or_none([(args.plot, lambda p: est.plot(p, fmt=plot_fmt))])
+    if args.json:
+        print(json.dumps(_jsonable(est.summary()), indent=2))
+    else:
+        print(est.format_table())
+    return 0
+
+
 def _cmd_paper(args: argparse.Namespace) -> int:
     from .procedures.paper import format_report, reproduce
 
@@ -297,6 +329,62 @@ def _cmd_paper(args: argparse.Namespace) -> int:
         print(json.dumps(_jsonable(rep), indent=2))
     else:
         print(format_report(rep))
+    return 0
+
+
+def _cmd_range(args: argparse.Namespace) -> int:
+    from .montecarlo import load_uncertainty, range_uncertainty
+
+    vehicle = _vehicle_from_args(args)
+    samples = _int_arg(args.samples, "--samples", 0, 1_000_000)
+    seed = _int_arg(args.seed, "--seed", 0, 2**63 - 1) if args.seed is not None else None
+    spread = _float_arg(args.spread_scale, "--spread-scale")
+    if spread < 0.0:
+        raise EvsimInputError("must be >= 0", field="--spread-scale", value=args.spread_scale)
+    if args.samples_csv:
+        _check_output(args.samples_csv, "--samples-csv")
+    spec = load_uncertainty(args.uncertainty).scaled(spread)
+    cond = _conditions(args)
+    if cond.pop("hvac") == "off":
+        cond["cabin_setpoint_c"] = None
+    rd = range_uncertainty(
+        vehicle, args.cycle, samples=samples, seed=seed, spec=spec,
+        soc_start=(_float_arg(args.soc_start, "--soc-start") if args.soc_start is not None
+                   else None),
+        dt_s=_float_arg(args.dt, "--dt"), aux=args.aux,
+        aux_power_w=_float_arg(args.aux_power_w, "--aux-power-w"), **cond)
+    if args.samples_csv:
+        _write_all_or_none([(args.samples_csv,
+                             lambda p: rd.to_pandas().to_csv(p, index=False,
+                                                             float_format="%.6g"))])
+    s = rd.summary
+    if args.json:
+        print(json.dumps(_jsonable(s), indent=2))
+        return 0
+    pt, r = s["point"], s["range_km"]
+    print(f"{s['vehicle']} on {s['cycle']}, repeated to depletion (SoC {s['soc_start']:.3f} -> "
+          f"{s['soc_min']:.3f}), on the road at {s['ambient_c']:.1f} degC")
+    print(f"  point estimate  {pt['range_km']:7.1f} km ({pt['range_mi']:.1f} mi), "
+          f"{pt['consumption_wh_per_km']:.1f} Wh/km, stop: {pt['stop_reason']}")
+    print(f"  energy          used {pt['used_energy_wh']:.0f} Wh + remaining "
+          f"{pt['remaining_energy_wh']:.1f} Wh = usable {pt['usable_energy_wh']:.0f} Wh "
+          f"({pt['energy_closure_pct']:+.2e} %)")
+    if s["samples"]:
+        print(f"  Monte Carlo     {s['samples']} samples (seed {s['seed']}): P10 {r['p10']:.1f}"
+              f"  P50 {r['p50']:.1f}  P90 {r['p90']:.1f} km;  mean {r['mean']:.1f}, sd "
+              f"{r['sd']:.1f} km")
+    print(f"  wall time       {s['wall_time_s']:.2f} s, threads: {s['workers']}")
+    return 0
+
+
+def _cmd_label(args: argparse.Namespace) -> int:
+    from .procedures.label import format_label, label
+
+    rep = label(_vehicle_from_args(args), dt_s=_float_arg(args.dt, "--dt"))
+    if args.json:
+        print(json.dumps(_jsonable(rep), indent=2))
+    else:
+        print(format_label(rep))
     return 0
 
 
@@ -421,6 +509,54 @@ def build_parser() -> argparse.ArgumentParser:
     _add_measured_options(ca)
     ca.add_argument("--json", action="store_true", help="print the fit report as JSON")
     ca.set_defaults(func=_cmd_calibrate)
+
+    es = sub.add_parser("estimate", help="replay a measured trip and estimate the energy it "
+                        "still needs at each moment (history, model, corrected model)")
+    es.add_argument("file", metavar="FILE",
+                    help="measured trip with battery power: TUM trip, ANL D3 test, generic CSV")
+    es.add_argument("--vehicle", default="bmw-i3-2014-bev", help="preset name or vehicle file")
+    es.add_argument("--every", default="1", metavar="S",
+                    help="estimate every S seconds of the trip (default 1)")
+    _add_vehicle_options(es)
+    _add_measured_options(es)
+    es.add_argument("--json", action="store_true", help="print the scores as JSON")
+    es.add_argument("--plot", metavar="OUT.png",
+                    help="write a plot of the remaining energy, true and estimated, and the "
+                    "errors")
+    es.set_defaults(func=_cmd_estimate)
+
+    rg = sub.add_parser("range", help="range to depletion on a cycle or trip, with a Monte "
+                        "Carlo band (P10/P50/P90)")
+    rg.add_argument("--vehicle", default="bmw-i3-2014-bev", help="preset name or vehicle file")
+    rg.add_argument("--cycle", required=True,
+                    help="shipped cycle name, or a file: cycle/generic CSV, TUM, ANL D3, GPX")
+    rg.add_argument("--soc-start", default=None,
+                    help="start state of charge, 0..1 (default: full charge, battery.soc_full)")
+    rg.add_argument("--aux", default="none",
+                    help="none | case2 | comma-separated device names of the paper's Table 3")
+    rg.add_argument("--aux-power-w", default="0",
+                    help="nominal extra load drawn from the HV battery, W")
+    rg.add_argument("--samples", default="1000", help="Monte Carlo samples (0: point only)")
+    rg.add_argument("--seed", default=None, help="random seed, for a reproducible band")
+    rg.add_argument("--uncertainty", metavar="FILE.yaml", default=None,
+                    help="distributions replacing the shipped ones (evsim.montecarlo)")
+    rg.add_argument("--spread-scale", default="1", metavar="K",
+                    help="multiply every distribution's spread by K (default 1)")
+    rg.add_argument("--dt", default="0.2", help="time step in s (default 0.2)")
+    _add_vehicle_options(rg)
+    _add_condition_options(rg)
+    rg.add_argument("--json", action="store_true", help="print the result as JSON")
+    rg.add_argument("--samples-csv", metavar="OUT.csv",
+                    help="write the samples drawn and their ranges as CSV")
+    rg.set_defaults(func=_cmd_range)
+
+    lb = sub.add_parser("label", help="EPA label (2-cycle, and the paper's 5-cycle), WLTP and "
+                        "NEDC figures")
+    lb.add_argument("--vehicle", default="bmw-i3-2014-bev", help="preset name or vehicle file")
+    lb.add_argument("--dt", default="0.1", help="time step in s (default 0.1)")
+    _add_vehicle_options(lb)
+    lb.add_argument("--json", action="store_true", help="print the figures as JSON")
+    lb.set_defaults(func=_cmd_label)
 
     pp = sub.add_parser("paper", help="reproduce the paper's Tables 2, 4 and 5")
     pp.add_argument("--vehicle", default="bmw-i3-2014-rex")

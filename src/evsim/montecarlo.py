@@ -431,7 +431,7 @@ def range_uncertainty(
         range_km=np.array([r[0] for r in done]), energy_wh=np.array([r[1] for r in done]),
         stop_reasons=[r[3] for r in done], spec=spec, seed=seed,
         wall_time_s=time.perf_counter() - t0,
-        extras={"ambient_c": amb, "aux_extra_power_w": float(aux_power_w),
+        extras={"ambient_c": det.summary["ambient_c"], "aux_extra_power_w": float(aux_power_w),
                 "aux_devices": list(prep.devices), "cabin_setpoint_c": cabin_setpoint_c,
                 "workers": n_workers})
 

@@ -112,7 +112,7 @@ def test_distance_is_integral_of_speed(case, rex, bev):
 
 @pytest.mark.parametrize("name", evsim.list_cycles())
 def test_audit_on_every_bundled_cycle(name, rex, bev):
-    """The issue's target: audit residual below 0.1 % of battery energy on every cycle."""
+    """Target: audit residual below 0.1 % of battery energy on every cycle."""
     for v in (rex, bev):
         for aux in ("none", "case2"):
             s = evsim.simulate(v, name, aux=aux).summary

@@ -29,9 +29,9 @@ D3_STEADY = D3 / "61505014 Test Data.txt.gz"
 
 BEV = "bmw-i3-2014-bev"
 REX = "bmw-i3-2014-rex"
-#: The road load the issue sets for the D3 tests (SOURCES.md: Argonne coast-down A, B, C;
+#: The road load set for the D3 tests (SOURCES.md: Argonne coast-down A, B, C;
 #: test weight 3182 lb = 1443.3 kg).
-ISSUE_ROAD_LOAD = ("--coastdown-lbf", "23.6,0.6633,0.0117", "--test-mass-kg", "1443")
+D3_ROAD_LOAD = ("--coastdown-lbf", "23.6,0.6633,0.0117", "--test-mass-kg", "1443")
 KM_PER_MI = 1.609344
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 ROW_KEYS = ("file", "distance_km", "measured_battery_energy_wh",
@@ -93,9 +93,9 @@ def syn_dir(tmp_path_factory) -> Path:
 
 @pytest.fixture(scope="module")
 def validated(tmp_path_factory, run_cli):
-    """Two TUM trips and the D3 steady-speed test with the issue's road load, --json."""
+    """Two TUM trips and the D3 steady-speed test with the Argonne road load, --json."""
     d = tmp_path_factory.mktemp("validated")
-    return run_cli("validate", TRIP_A01, TRIP_A04, D3_STEADY, *ISSUE_ROAD_LOAD, "--json",
+    return run_cli("validate", TRIP_A01, TRIP_A04, D3_STEADY, *D3_ROAD_LOAD, "--json",
                    cwd=d)
 
 

@@ -207,11 +207,11 @@ def test_aux_device_list_in_process(capsys):
 
 
 def test_soc_start_and_dt_in_process(capsys):
-    rc = cli.main(["run", "--cycle", "us06", "--json", "--soc-start", "0.5", "--dt", "0.5"])
+    rc = cli.main(["run", "--cycle", "us06", "--json", "--soc-start", "0.5", "--dt", "0.4"])
     assert rc == 0
     s = json.loads(capsys.readouterr().out)
     assert s["soc_start"] == 0.5 and s["soc_end"] < 0.5
-    assert s["dt_s"] == 0.5 and s["duration_s"] == 600.0
+    assert s["dt_s"] == 0.4 and s["duration_s"] == 600.0
 
 
 def test_text_summary_in_process(capsys):

@@ -161,7 +161,7 @@ def test_check_every_rejects(every):
 
 # ------------------------------------------------------------------------ a synthetic trip
 
-DT_S = 0.5
+DT_S = 0.4
 EVERY_S = 10.0
 
 
@@ -311,7 +311,7 @@ def test_cli_estimate_without_battery_power_writes_nothing(run_cli, one_line_err
 
 
 def test_cli_estimate_text(capsys, synthetic_csv):
-    assert cli.main(["estimate", str(synthetic_csv), "--dt", "0.5", "--every", "100"]) == 0
+    assert cli.main(["estimate", str(synthetic_csv), "--dt", "0.4", "--every", "100"]) == 0
     out = capsys.readouterr().out
     assert "history" in out and "corrected" in out and "from 10 %" in out
 
@@ -320,7 +320,7 @@ def test_cli_estimate_text(capsys, synthetic_csv):
                                                ("0.1", "spacing of the moments"),
                                                ("1e6", "spacing of the moments")])
 def test_cli_estimate_bad_every(capsys, synthetic_csv, every, needle):
-    assert cli.main(["estimate", str(synthetic_csv), "--dt", "0.5", "--every", every]) == 1
+    assert cli.main(["estimate", str(synthetic_csv), "--dt", "0.4", "--every", every]) == 1
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1
     assert "--every" in err and needle in err

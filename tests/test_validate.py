@@ -512,7 +512,7 @@ def test_hvac_steady_state_matches_the_cabin_heat_balance(ambient_c):
     v = evsim.load_vehicle(BEV)
     h = v.hvac
     setpoint = 22.0
-    res = evsim.simulate(v, _steady_cycle(), dt_s=0.5, ambient_c=ambient_c,
+    res = evsim.simulate(v, _steady_cycle(), dt_s=0.4, ambient_c=ambient_c,
                          cabin_setpoint_c=setpoint)
     # Steady state of the cabin (H1 with dT/dt = 0): the climate system supplies
     # Q = UA (T_set - T_amb) - Q_occ - Q_sun, electrically |Q| / COP plus the blower.
@@ -521,6 +521,6 @@ def test_hvac_steady_state_matches_the_cabin_heat_balance(ambient_c):
     cop = h.heater_cop if q > 0 else h.cooler_cop
     expected = abs(q) / cop + h.blower_w
     # The last 600 s: after ~10 cabin time constants (300 s) the pull toward the set point
-    # has died out to e^-10; 1 % for the explicit 0.5 s steps.
-    tail = res.hvac_power_w[-1200:]
+    # has died out to e^-10; 1 % for the explicit 0.4 s steps.
+    tail = res.hvac_power_w[-1500:]
     assert float(np.mean(tail)) == pytest.approx(expected, rel=0.01)

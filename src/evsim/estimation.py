@@ -197,7 +197,8 @@ def correction_factor(measured_wh: np.ndarray, modelled_wh: np.ndarray, prior_wh
     """
     num = np.asarray(measured_wh, dtype=np.float64) + prior_wh
     den = np.asarray(modelled_wh, dtype=np.float64) + prior_wh
-    k = np.divide(num, den, out=np.ones_like(den), where=den > 0.0)
+    with np.errstate(over="ignore"):  # a tiny denominator: the clip bounds the factor
+        k = np.divide(num, den, out=np.ones_like(den), where=den > 0.0)
     return np.clip(k, *bounds)
 
 

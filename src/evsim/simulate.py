@@ -25,9 +25,12 @@ AuxSpec = None | str | Sequence[str]
 
 DT_MIN_S = 0.001
 """Shortest time step accepted [s]."""
-DT_MAX_S = 0.5
-"""Longest time step accepted [s]: the explicit loop of the PI driver (P = 60 %/(m/s))
-and the vehicle's braking authority (0.8 g) stays stable up to about 0.6 s."""
+DT_MAX_S = 0.4
+"""Longest time step accepted [s]. The explicit loop of the PI driver (P = 60 %/(m/s))
+with the vehicle's braking authority (0.8 g) stays within 2.3 % of the consumption at
+0.1 s on all 15 shipped cycles up to 0.4 s (0.42 % at 0.2 s); at 0.5 s it chatters
+between pedals at the steepest accelerations and the consumption rises by 6-11 %
+(UDDS, US06), and at about 0.6 s it is unstable."""
 
 
 def resolve_aux(vehicle: Vehicle, cycle: Cycle, aux: AuxSpec) -> list[str]:

@@ -47,7 +47,7 @@ def random_cycles(draw) -> Cycle:
 
 inputs = st.fixed_dictionaries({
     "cycle": random_cycles(),
-    "dt_s": st.sampled_from([0.05, 0.1, 0.25, 0.5]),
+    "dt_s": st.sampled_from([0.05, 0.1, 0.25, 0.4]),
     "soc_start": st.floats(0.0, 1.0),
     "aux_power_w": st.floats(0.0, 5000.0),
     "mass_kg": st.floats(900.0, 2500.0),

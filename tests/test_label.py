@@ -94,3 +94,19 @@ def test_cli_label_text_and_errors(run_cli, one_line_error):
     bad = run_cli("label", "--vehicle", "no-such-car")
     assert bad.returncode == 1
     one_line_error(bad.stderr, "no-such-car")
+
+
+def test_wltp_range_by_the_gtr15_weighting(bev_label):
+    w = bev_label["wltp"]
+    # PER = UBE / EC_DC with EC_DC the K-weighted mean of the complete cycles.
+    assert w["range_km"] == pytest.approx(w["ube_wh"] / w["ec_dc_wh_per_km"], rel=1e-12)
+    assert w["combined_wh_per_km"] == pytest.approx(w["wall_energy_wh"] / w["range_km"],
+                                                    rel=1e-12)
+    n = w["complete_cycles"]
+    k_rest = (1.0 - w["k1"]) / (n - 1)
+    ec = w["k1"] * w["cycle_dc_wh_per_km"][0] + k_rest * sum(w["cycle_dc_wh_per_km"][1:])
+    assert w["ec_dc_wh_per_km"] == pytest.approx(ec, rel=1e-12)
+    # The first cycle starts above the 95 % regeneration cut-off: it costs more.
+    assert w["cycle_dc_wh_per_km"][0] > w["cycle_dc_wh_per_km"][1]
+    # The break-off comes inside the cycle after the last complete one.
+    assert n < w["cycles_driven"] < n + 1

@@ -158,6 +158,17 @@ def test_a_seed_reproduces_the_band(band):
     assert list(df.columns[:6]) == list(INPUTS) and len(df) == 60
 
 
+def test_sensitivity_finds_the_only_varied_input():
+    # Only the payload varies: it alone correlates, and negatively (more mass, less range).
+    spec = load_uncertainty().scaled(0.0)
+    spec = spec.model_copy(update={"payload_kg": spec.payload_kg.model_copy(
+        update={"distribution": "uniform", "low": 0.0, "high": 300.0})})
+    d = range_uncertainty(REX, "nedc", samples=8, seed=5, spec=spec)
+    sens = d.sensitivity()
+    assert sens["payload_kg"] < -0.9
+    assert all(sens[n] is None for n in INPUTS if n != "payload_kg")
+
+
 def test_more_aux_spread_alone_lowers_the_median():
     # Aux draws are clipped at zero total load: a wider spread only adds load on average.
     spec = load_uncertainty().scaled(0.0)
@@ -172,7 +183,7 @@ def test_more_aux_spread_alone_lowers_the_median():
 
 def test_cli_range_json_and_samples_csv(run_cli, tmp_path):
     proc = run_cli("range", "--vehicle", REX, "--cycle", "nedc", "--samples", "20", "--seed",
-                   "1", "--json", "--samples-csv", "s.csv", cwd=tmp_path)
+                   "1", "--json", "--samples-csv", "s.csv", "--plot", "band.png", cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     out = json.loads(proc.stdout)
     r = out["range_km"]
@@ -183,6 +194,10 @@ def test_cli_range_json_and_samples_csv(run_cli, tmp_path):
     with open(tmp_path / "s.csv", newline="") as fh:
         rows = list(csv.DictReader(fh))
     assert len(rows) == 20 and "range_km" in rows[0]
+    assert (tmp_path / "band.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # More payload or rolling resistance, less range: negative correlations.
+    assert set(out["sensitivity"]) == set(INPUTS)
+    assert out["sensitivity"]["rolling_scale"] < 0.0
 
 
 def test_cli_range_text(run_cli):

@@ -343,6 +343,7 @@ def _cmd_range(args: argparse.Namespace) -> int:
         raise EvsimInputError("must be >= 0", field="--spread-scale", value=args.spread_scale)
     if args.samples_csv:
         _check_output(args.samples_csv, "--samples-csv")
+    plot_fmt = _check_output(args.plot, "--plot", PLOT_FORMATS) if args.plot else ""
     spec = load_uncertainty(args.uncertainty).scaled(spread)
     cond = _conditions(args)
     if cond.pop("hvac") == "off":
@@ -353,10 +354,13 @@ def _cmd_range(args: argparse.Namespace) -> int:
                    else None),
         dt_s=_float_arg(args.dt, "--dt"), aux=args.aux,
         aux_power_w=_float_arg(args.aux_power_w, "--aux-power-w"), **cond)
+    outputs: list[tuple[str, Callable[[str], None]]] = []
     if args.samples_csv:
-        _write_all_or_none([(args.samples_csv,
-                             lambda p: rd.to_pandas().to_csv(p, index=False,
-                                                             float_format="%.6g"))])
+        outputs.append((args.samples_csv,
+                        lambda p: rd.to_pandas().to_csv(p, index=False, float_format="%.6g")))
+    if args.plot:
+        outputs.append((args.plot, lambda p: rd.plot(p, fmt=plot_fmt)))
+    _write_all_or_none(outputs)
     s = rd.summary
     if args.json:
         print(json.dumps(_jsonable(s), indent=2))
@@ -548,6 +552,8 @@ def build_parser() -> argparse.ArgumentParser:
     rg.add_argument("--json", action="store_true", help="print the result as JSON")
     rg.add_argument("--samples-csv", metavar="OUT.csv",
                     help="write the samples drawn and their ranges as CSV")
+    rg.add_argument("--plot", metavar="OUT.png",
+                    help="write a histogram of the ranges and each input's correlation")
     rg.set_defaults(func=_cmd_range)
 
     lb = sub.add_parser("label", help="EPA label (2-cycle, and the paper's 5-cycle), WLTP and "

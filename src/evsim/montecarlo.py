@@ -326,10 +326,59 @@ class RangeDistribution:
                 "p50": float(np.nanpercentile(cons, 50)) if cons.size else None,
                 "p90": float(np.nanpercentile(cons, 90)) if cons.size else None},
             "stop_reasons": reasons,
+            "sensitivity": self.sensitivity() if self.range_km.size > 1 else {},
             "wall_time_s": self.wall_time_s,
             "distributions": self.spec.model_dump(exclude_none=True),
             **self.extras,
         }
+
+    def sensitivity(self) -> dict[str, float | None]:
+        """Correlation of each input's draws with the sampled range [-] (None for an
+        input that did not vary): which uncertainty moves the range most."""
+        out: dict[str, float | None] = {}
+        for name, x in self.samples.items():
+            ok = np.std(x) > 0.0 and np.std(self.range_km) > 0.0
+            out[name] = float(np.corrcoef(x, self.range_km)[0, 1]) if ok else None
+        return out
+
+    def plot(self, path: str | Path | None = None, *, fmt: str | None = None) -> Any:
+        """Histogram of the sampled ranges with the point estimate and P10/P50/P90, and
+        the correlation of each input with the range.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        import matplotlib
+
+        if path is not None:
+            matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, (a0, a1) = plt.subplots(1, 2, figsize=(11, 4.2),
+                                     gridspec_kw={"width_ratios": [1.6, 1.0]})
+        if self.range_km.size:
+            a0.hist(self.range_km, bins=min(40, max(5, self.range_km.size // 10)),
+                    color="0.75", edgecolor="0.4")
+            for q, ls in ((10, ":"), (50, "--"), (90, ":")):
+                a0.axvline(self.percentile(q), color="k", ls=ls, lw=1.0, label=f"P{q}")
+        a0.axvline(self.point_km, color="C3", lw=1.5, label="point estimate")
+        a0.set_xlabel("range [km]")
+        a0.set_ylabel("samples")
+        a0.legend(loc="upper left", fontsize=8)
+        sens = self.sensitivity()
+        names = list(sens)
+        a1.barh(names, [sens[n] or 0.0 for n in names], color="C0")
+        a1.axvline(0.0, color="k", lw=0.5)
+        a1.set_xlim(-1.0, 1.0)
+        a1.set_xlabel("correlation with range [-]")
+        fig.suptitle(f"{self.vehicle} on {self.cycle} to depletion: {self.range_km.size} "
+                     "samples")
+        fig.tight_layout()
+        if path is not None:
+            fig.savefig(path, dpi=110, format=fmt)
+            plt.close(fig)
+        return fig
 
     def to_pandas(self) -> Any:
         """One row per sample: the perturbations drawn, the range and the energy."""

@@ -21,11 +21,11 @@ EPA's 5-cycle rule (which adds cold and hot tests, and needs wall energy).
 **WLTP** (UN GTR 15, Annex 8, consecutive cycle procedure, class 3b): the WLTC
 repeated from full charge until the break-off criterion, the car unable to follow
 the trace (here: the battery at its usable minimum, or its power limit holding the
-car below the tolerance band for 4 s). Range (PER/EAER) = distance to break-off;
-combined consumption EC_AC = AC recharge energy / range. The cycle-weighted
-PER = UBE / EC_DC of the regulation equals the distance to break-off when every
-cycle is driven to the end, which the simulation does. Test mass: mass in running
-order + 25 kg + 15 % of the maximum vehicle load (GTR 15 para 3.2.25-3.2.30).
+car below the tolerance band for 4 s). From the DC energy and distance of each cycle
+(:mod:`evsim.procedures.gtr15`): UBE, the K-weighted EC_DC of the complete cycles,
+PER = UBE / EC_DC, and the combined consumption from the wall EC = E_AC / PER. Test
+mass: mass in running order + 25 kg + 15 % of the maximum vehicle load (GTR 15 para
+3.2.25-3.2.30).
 
 **NEDC** (UN R101 Annex 9): the NEDC repeated from full charge until the car can no
 longer follow it; range = distance, consumption = AC recharge energy / range.
@@ -37,7 +37,7 @@ from typing import Any
 
 from ..depletion import RangeResult, range_to_depletion
 from ..vehicle import Vehicle, load_vehicle
-from . import epa
+from . import epa, gtr15
 from .paper import EPA_CYCLES, epa_test
 
 #: Test-cell temperatures [degC]: SAE J1634 / 40 CFR 86.130 (20-30 degC), GTR 15 Type 1
@@ -127,14 +127,31 @@ def epa_five_cycle_paper(vehicle: Vehicle, dt_s: float = 0.1) -> dict[str, Any]:
 def wltp(vehicle: Vehicle, dt_s: float = 0.1) -> dict[str, Any]:
     """WLTP class 3b by the consecutive cycle procedure of GTR 15 (module docstring)."""
     r = _deplete(vehicle, "wltp", "wltc_class3b", WLTP_AMBIENT_C, dt_s)
+    res = r.result
+    steps = round(r.cycle.duration_s / res.dt_s)
+    cyc_wh, cyc_km, ube, dist = gtr15.per_cycle_split(
+        res.channel("battery_power_w"), res.channel("speed_mps"), res.dt_s, steps)
+    if cyc_wh.size == 0:
+        raise ValueError("the battery did not last one WLTC: no pure electric range")
+    k = gtr15.k_factors(float(cyc_wh[0]), ube, cyc_wh.size)
+    ec_dc = gtr15.weighted_dc_consumption_wh_per_km(cyc_wh, cyc_km, k)
+    per = gtr15.pure_electric_range_km(ube, ec_dc)
+    facts = _run_facts(r)
+    wall = facts["wall_energy_wh"]
     return {
         "method": "UN GTR 15 Annex 8 consecutive cycle procedure, WLTC class 3b to "
-                  "break-off: range = distance, EC_AC = recharge energy / range",
-        "combined_wh_per_km": _wall_wh_per_km(r),
-        "range_km": r.distance_km,
+                  "break-off: PER = UBE / EC_DC (K-weighted cycles), EC = E_AC / PER",
+        "combined_wh_per_km": wall / per if wall is not None else None,
+        "range_km": per,
+        "ube_wh": ube,
+        "ec_dc_wh_per_km": ec_dc,
+        "k1": float(k[0]),
+        "complete_cycles": int(cyc_wh.size),
+        "cycle_dc_wh_per_km": [float(x) for x in cyc_wh / cyc_km],
+        "distance_to_break_off_km": dist,
         "test_mass_kg": _test_vehicle(vehicle, "wltp").body.mass_kg,
         "ambient_c": WLTP_AMBIENT_C,
-        **{k: v for k, v in _run_facts(r).items() if k != "range_km"},
+        **{k_: v for k_, v in facts.items() if k_ != "range_km"},
     }
 
 
@@ -193,8 +210,10 @@ def format_label(rep: dict[str, Any]) -> str:
         "",
         f"WLTP class 3b, GTR 15 consecutive cycles ({w['test_mass_kg']:.0f} kg, "
         f"{w['ambient_c']:g} degC)",
-        f"  combined {w['combined_wh_per_km']:6.1f} Wh/km from the wall; range "
-        f"{w['range_km']:6.1f} km ({w['cycles_driven']:.2f} cycles, stop: {w['stop_reason']})",
+        f"  combined {w['combined_wh_per_km']:6.1f} Wh/km from the wall; PER "
+        f"{w['range_km']:6.1f} km (UBE {w['ube_wh'] / 1000:.2f} kWh / EC_DC "
+        f"{w['ec_dc_wh_per_km']:.1f} Wh/km; break-off after {w['distance_to_break_off_km']:.1f}"
+        f" km, {w['cycles_driven']:.2f} cycles, stop: {w['stop_reason']})",
         "",
         f"NEDC, R101 ({n['test_mass_kg']:.0f} kg, {n['ambient_c']:g} degC)",
         f"  {n['wh_per_km']:6.1f} Wh/km from the wall; range {n['range_km']:6.1f} km "

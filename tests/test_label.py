@@ -110,3 +110,10 @@ def test_wltp_range_by_the_gtr15_weighting(bev_label):
     assert w["cycle_dc_wh_per_km"][0] > w["cycle_dc_wh_per_km"][1]
     # The break-off comes inside the cycle after the last complete one.
     assert n < w["cycles_driven"] < n + 1
+
+
+def test_cli_label_needs_charger_data(run_cli, write_rex_variant, one_line_error):
+    path = write_rex_variant("no_charger.yaml", "charger", delete=True)
+    proc = run_cli("label", "--vehicle", str(path))
+    assert proc.returncode == 1
+    one_line_error(proc.stderr, "no_charger.yaml", "charger")

@@ -36,6 +36,7 @@ from __future__ import annotations
 from typing import Any
 
 from ..depletion import RangeResult, range_to_depletion
+from ..errors import EvsimInputError
 from ..vehicle import Vehicle, load_vehicle
 from . import epa, gtr15
 from .paper import EPA_CYCLES, epa_test
@@ -61,7 +62,9 @@ def _deplete(vehicle: Vehicle, test: str, cycle: str, ambient_c: float,
 def _wall_wh_per_km(r: RangeResult) -> float:
     s = r.summary
     if s["wall_wh_per_km"] is None:
-        raise ValueError("the vehicle has no charger data (a 'charger' section)")
+        raise EvsimInputError("the certification figures need the charger's efficiency "
+                              "(a 'charger' section with efficiency_by_ambient_c)",
+                              source=r.result.vehicle.origin, field="charger")
     return float(s["wall_wh_per_km"])
 
 
@@ -132,16 +135,17 @@ def wltp(vehicle: Vehicle, dt_s: float = 0.1) -> dict[str, Any]:
     cyc_wh, cyc_km, ube, dist = gtr15.per_cycle_split(
         res.channel("battery_power_w"), res.channel("speed_mps"), res.dt_s, steps)
     if cyc_wh.size == 0:
-        raise ValueError("the battery did not last one WLTC: no pure electric range")
+        raise EvsimInputError("the battery did not last one WLTC: no pure electric range",
+                              source=vehicle.origin, field="battery")
     k = gtr15.k_factors(float(cyc_wh[0]), ube, cyc_wh.size)
     ec_dc = gtr15.weighted_dc_consumption_wh_per_km(cyc_wh, cyc_km, k)
     per = gtr15.pure_electric_range_km(ube, ec_dc)
     facts = _run_facts(r)
-    wall = facts["wall_energy_wh"]
+    wall = _wall_wh_per_km(r) * r.distance_km  # the AC energy to recharge
     return {
         "method": "UN GTR 15 Annex 8 consecutive cycle procedure, WLTC class 3b to "
                   "break-off: PER = UBE / EC_DC (K-weighted cycles), EC = E_AC / PER",
-        "combined_wh_per_km": wall / per if wall is not None else None,
+        "combined_wh_per_km": wall / per,
         "range_km": per,
         "ube_wh": ube,
         "ec_dc_wh_per_km": ec_dc,

@@ -26,6 +26,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -94,17 +95,10 @@ class RangeResult:
     def soc_end(self) -> float:
         return float(self.result.channel("soc")[-1])
 
-    def _stored_wh(self, soc_low: float, soc_high: float) -> float:
-        v = self.result.vehicle
-        cv = v.compile()
-        b = v.battery
-        return stored_energy_wh(cv.cell_soc, cv.cell_table[:, 0], soc_low, soc_high,
-                                b.cell_capacity_ah, b.cells_series * b.cells_parallel)
-
     @property
     def usable_energy_wh(self) -> float:
         """Chemical energy stored between the start SoC and the minimum [W h]."""
-        return self._stored_wh(self.soc_min, self.soc_start)
+        return pack_energy_wh(self.result.vehicle, self.soc_min, self.soc_start)
 
     @property
     def used_energy_wh(self) -> float:
@@ -115,7 +109,7 @@ class RangeResult:
     def remaining_energy_wh(self) -> float:
         """Chemical energy left above the minimum at the end [W h] (slightly negative when
         the last step went just below it)."""
-        return self._stored_wh(self.soc_min, self.soc_end)
+        return pack_energy_wh(self.result.vehicle, self.soc_min, self.soc_end)
 
     @property
     def energy_closure_pct(self) -> float:
@@ -123,8 +117,9 @@ class RangeResult:
         u = self.usable_energy_wh
         return 100.0 * (self.used_energy_wh + self.remaining_energy_wh - u) / u
 
-    @property
+    @cached_property
     def summary(self) -> dict[str, Any]:
+        """The figures of ``evsim range``'s point estimate (computed once)."""
         s = self.result.summary
         d = self.distance_km
         wall = s["wall_energy_wh"]
@@ -159,6 +154,15 @@ class RangeResult:
         }
 
 
+def pack_energy_wh(vehicle: Vehicle, soc_low: float, soc_high: float) -> float:
+    """Chemical energy the vehicle's pack stores between two states of charge [W h]
+    (:func:`evsim.physics.battery.stored_energy_wh` on its cell table)."""
+    cv = vehicle.compile()
+    b = vehicle.battery
+    return stored_energy_wh(cv.cell_soc, cv.cell_table[:, 0], soc_low, soc_high,
+                            b.cell_capacity_ah, b.cells_series * b.cells_parallel)
+
+
 def _check_soc(value: float, field: str) -> float:
     if not (isinstance(value, (int, float)) and math.isfinite(value) and 0.0 <= value <= 1.0):
         raise EvsimInputError("must be a state of charge within 0..1", field=field, value=value)
@@ -189,10 +193,11 @@ def prepare_depletion(
     on_road: bool = False,
     repeats: int | None = None,
     max_repeats: int = MAX_REPEATS,
-) -> tuple[Prepared, Cycle, float]:
+) -> tuple[Prepared, Cycle, float, int]:
     """Check the arguments of :func:`range_to_depletion` and prepare the repeated run.
 
-    Returns the prepared run, the one-pass cycle and the minimum SoC. Without
+    Returns the prepared run, the one-pass cycle, the minimum SoC and the repeats in
+    the prepared schedule. Without
     ``repeats``, one pass is simulated first to guess how many the run needs
     (:func:`repeats_needed`).
     """
@@ -211,12 +216,10 @@ def prepare_depletion(
                               ambient_c=ambient_c, cabin_setpoint_c=cabin_setpoint_c, hvac=hvac)
     if repeats is None:
         one = execute(prepare(v, c, **kw))
-        cv = v.compile()
-        b = v.battery
-        usable = stored_energy_wh(cv.cell_soc, cv.cell_table[:, 0], smin, soc0,
-                                  b.cell_capacity_ah, b.cells_series * b.cells_parallel)
-        repeats = repeats_needed(usable, one.battery_energy_wh, max_repeats)
-    return prepare(v, c.repeat(min(repeats, max_repeats)), **kw), c, smin
+        repeats = repeats_needed(pack_energy_wh(v, smin, soc0), one.battery_energy_wh,
+                                 max_repeats)
+    repeats = min(repeats, max_repeats)
+    return prepare(v, c.repeat(repeats), **kw), c, smin, repeats
 
 
 def range_to_depletion(
@@ -257,23 +260,15 @@ def range_to_depletion(
     RangeResult
         The range, the energy used and remaining, and why the run stopped.
     """
-    prep, one, smin = prepare_depletion(
-        vehicle, cycle, soc_start=soc_start, soc_min=soc_min, dt_s=dt_s, aux=aux,
-        aux_power_w=aux_power_w, ambient_c=ambient_c, cabin_setpoint_c=cabin_setpoint_c,
-        hvac=hvac, on_road=on_road, max_repeats=max_repeats)
+    kw: dict[str, Any] = dict(soc_start=soc_start, soc_min=soc_min, dt_s=dt_s, aux=aux,
+                              aux_power_w=aux_power_w, ambient_c=ambient_c,
+                              cabin_setpoint_c=cabin_setpoint_c, hvac=hvac, on_road=on_road,
+                              max_repeats=max_repeats)
+    prep, one, smin, n = prepare_depletion(vehicle, cycle, **kw)
     stop = depletion_stop(smin)
-    n = _repeats_of(prep, one)
     while True:
         res = execute(prep, stop=stop)
         if res.stop_reason != "end_of_schedule" or n >= max_repeats:
             return RangeResult(res, one, smin, n)
-        n = min(2 * n, max_repeats)
-        prep, _, _ = prepare_depletion(
-            prep.vehicle, one, soc_start=prep.soc_start, soc_min=smin, dt_s=dt_s, aux=aux,
-            aux_power_w=aux_power_w, ambient_c=ambient_c, cabin_setpoint_c=cabin_setpoint_c,
-            hvac=hvac, on_road=on_road, repeats=n, max_repeats=max_repeats)
-
-
-def _repeats_of(prep: Prepared, one: Cycle) -> int:
-    """How many passes of ``one`` the prepared schedule holds."""
-    return max(1, round(prep.cycle.duration_s / max(one.duration_s, 1e-9)))
+        # Not depleted within the schedule: twice as many repeats.
+        prep, _, _, n = prepare_depletion(prep.vehicle, one, repeats=2 * n, **kw)

@@ -245,11 +245,6 @@ def moment_steps(n_steps: int, dt_s: float, every_s: float) -> np.ndarray:
 # ---------------------------------------------------------------------------- model runs
 
 
-def _run_energy_wh(out: np.ndarray, used: int, dt_s: float) -> float:
-    """Net battery energy of a kernel run [Wh] (the last row is the final state)."""
-    return float(np.sum(out[:used - 1, _PBAT]) * dt_s * WH_PER_J)
-
-
 def model_remaining_wh(prep: Prepared, steps: np.ndarray, soc: np.ndarray,
                        aux_w: np.ndarray, workers: int = DEFAULT_WORKERS) -> np.ndarray:
     """Battery energy for the rest of the route from each moment, by the model [Wh].
@@ -290,7 +285,7 @@ def model_remaining_wh(prep: Prepared, steps: np.ndarray, soc: np.ndarray,
                 rows[:, col] = prep.inputs[k, col]
             used, _ = prep.run_kernel(out[:m], acc, inputs=rows,
                                       soc_start=float(np.clip(soc[i], 0.0, 1.0)))
-            result[i] = _run_energy_wh(out, used, prep.dt_s)
+            result[i] = kernel.run_battery_energy_wh(out, used, prep.dt_s)
 
     workers = max(1, min(int(workers), steps.size))
     if workers == 1:
@@ -509,7 +504,7 @@ def _full_run(prep: Prepared, steps: np.ndarray) -> tuple[np.ndarray, float, np.
     at = np.minimum(steps, used - 1)
     so_far_wh = np.concatenate([[0.0], np.cumsum(out[:used - 1, _PBAT])])[at]
     km = acc[kernel.A_DIST] / 1000.0
-    rate = _run_energy_wh(out, used, prep.dt_s) / km if km > 0.0 else 0.0
+    rate = kernel.run_battery_energy_wh(out, used, prep.dt_s) / km if km > 0.0 else 0.0
     return so_far_wh * prep.dt_s * WH_PER_J, rate, out[at, kernel.C_SOC].copy()
 
 

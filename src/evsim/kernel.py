@@ -467,6 +467,12 @@ def allocate(n_steps: int) -> tuple[np.ndarray, np.ndarray]:
     return np.empty((n_steps, N_CHANNELS)), np.zeros(N_ACC)
 
 
+def run_battery_energy_wh(out: np.ndarray, n_used: int, dt_s: float) -> float:
+    """Net battery energy of the rows a :func:`run` filled [W h] (eq 2; the last row is
+    the final state and draws nothing)."""
+    return float(np.sum(out[:n_used - 1, C_PBAT]) * dt_s / 3600.0)
+
+
 def no_stop() -> np.ndarray:
     """A ``stop`` array for :func:`run` that lets it run to the end of the schedule."""
     return np.zeros(len(STOPS))

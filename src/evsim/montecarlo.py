@@ -48,7 +48,8 @@ from .errors import EvsimInputError
 from .simulate import AMBIENT_RANGE_C, AuxSpec, Prepared, build_inputs
 from .vehicle import P_MASS, Vehicle, load_vehicle
 
-#: Uncertain inputs: name -> (additive or factor, nominal of the perturbation).
+#: Uncertain inputs: name -> how the draw applies, added to the nominal input or as a
+#: factor on it.
 INPUTS: dict[str, str] = {
     "aux_power_w": "additive", "ambient_c": "additive", "payload_kg": "additive",
     "rolling_scale": "factor", "speed_scale": "factor", "aggressiveness": "factor",
@@ -157,10 +158,6 @@ class UncertaintySpec(BaseModel):
         """Every spread times ``k`` (0: no uncertainty)."""
         return UncertaintySpec(**{n: getattr(self, n).scaled(k) for n in INPUTS})
 
-    def nominal(self) -> dict[str, float]:
-        """The perturbation every input takes in the point estimate: 0 or 1."""
-        return {n: (0.0 if kind == "additive" else 1.0) for n, kind in INPUTS.items()}
-
 
 def default_uncertainty_path() -> Path:
     """The shipped distributions file."""
@@ -264,8 +261,7 @@ class Scenario:
             out = np.empty((n, kernel.N_CHANNELS))
         used, reason = self.base.run_kernel(out[:n], acc, inputs=inputs, params=params,
                                             stop=depletion_stop(self.soc_min))
-        p_bat = out[:used - 1, kernel.CHANNELS.index("battery_power_w")]
-        energy_wh = float(np.sum(p_bat) * self.dt_s / 3600.0)
+        energy_wh = kernel.run_battery_energy_wh(out, used, self.dt_s)
         return (float(acc[kernel.A_DIST] / 1000.0), energy_wh, used,
                 kernel.STOP_REASONS[reason])
 
@@ -443,7 +439,7 @@ def range_uncertainty(
     # sample that needs more is run again with twice as many).
     passes = det.distance_km / max(one.distance_km, 1e-9)
     reps = int(min(max(math.ceil(1.3 * passes) + 1, 2), MAX_REPEATS))
-    prep, _, _ = prepare_depletion(v, one, soc_start=det.soc_start, soc_min=smin, dt_s=dt_s,
+    prep, _, _, _ = prepare_depletion(v, one, soc_start=det.soc_start, soc_min=smin, dt_s=dt_s,
                                    aux=aux, aux_power_w=aux_power_w, ambient_c=amb,
                                    cabin_setpoint_c=cabin_setpoint_c, repeats=reps)
     sc = Scenario(v, one, prep.soc_start, smin, prep.dt_s, float(aux_power_w), amb,

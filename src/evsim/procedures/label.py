@@ -39,7 +39,7 @@ from ..depletion import RangeResult, range_to_depletion
 from ..errors import EvsimInputError
 from ..vehicle import Vehicle, load_vehicle
 from . import epa, gtr15
-from .paper import EPA_CYCLES, epa_test
+from .paper import EPA_CYCLES, at_test_mass, epa_test
 
 #: Test-cell temperatures [degC]: SAE J1634 / 40 CFR 86.130 (20-30 degC), GTR 15 Type 1
 #: (23 +- 5 degC), R101 (20-30 degC): the middle of each band.
@@ -48,14 +48,9 @@ WLTP_AMBIENT_C = 23.0
 NEDC_AMBIENT_C = 25.0
 
 
-def _test_vehicle(vehicle: Vehicle, test: str) -> Vehicle:
-    m = vehicle.body.test_mass_kg.get(test)
-    return vehicle.with_overrides({"body.mass_kg": m}) if m else vehicle
-
-
 def _deplete(vehicle: Vehicle, test: str, cycle: str, ambient_c: float,
              dt_s: float) -> RangeResult:
-    return range_to_depletion(_test_vehicle(vehicle, test), cycle, ambient_c=ambient_c,
+    return range_to_depletion(at_test_mass(vehicle, test), cycle, ambient_c=ambient_c,
                               dt_s=dt_s, hvac="off")
 
 
@@ -103,7 +98,7 @@ def epa_two_cycle(vehicle: Vehicle, dt_s: float = 0.1) -> dict[str, Any]:
         "raw_city_mpge": epa.mpge(raw_c),
         "raw_highway_mpge": epa.mpge(raw_h),
         "adjustment_factor": epa.TWO_CYCLE_FACTOR,
-        "test_mass_kg": _test_vehicle(vehicle, "epa").body.mass_kg,
+        "test_mass_kg": at_test_mass(vehicle, "epa").body.mass_kg,
         "ambient_c": EPA_AMBIENT_C,
         "usable_battery_energy_wh": city.usable_energy_wh,
         "udds": _run_facts(city),
@@ -153,7 +148,7 @@ def wltp(vehicle: Vehicle, dt_s: float = 0.1) -> dict[str, Any]:
         "complete_cycles": int(cyc_wh.size),
         "cycle_dc_wh_per_km": [float(x) for x in cyc_wh / cyc_km],
         "distance_to_break_off_km": dist,
-        "test_mass_kg": _test_vehicle(vehicle, "wltp").body.mass_kg,
+        "test_mass_kg": at_test_mass(vehicle, "wltp").body.mass_kg,
         "ambient_c": WLTP_AMBIENT_C,
         **{k_: v for k_, v in facts.items() if k_ != "range_km"},
     }
@@ -167,7 +162,7 @@ def nedc(vehicle: Vehicle, dt_s: float = 0.1) -> dict[str, Any]:
                   "consumption = recharge energy / range",
         "wh_per_km": _wall_wh_per_km(r),
         "range_km": r.distance_km,
-        "test_mass_kg": _test_vehicle(vehicle, "nedc").body.mass_kg,
+        "test_mass_kg": at_test_mass(vehicle, "nedc").body.mass_kg,
         "ambient_c": NEDC_AMBIENT_C,
         **{k: v for k, v in _run_facts(r).items() if k != "range_km"},
     }

@@ -16,7 +16,7 @@ Test set-up, from the paper's section 3.1 where it says so, else evsim's choice:
 
 from __future__ import annotations
 
-from ..cycles import Cycle, load_cycle
+from ..cycles import load_cycle
 from ..physics.energy import consumption_wh_per_km
 from ..simulate import simulate
 from ..vehicle import Vehicle, load_vehicle
@@ -48,26 +48,22 @@ NEDC_REPEATS = 2
 NEDC_SOC_START = 1.0
 
 
-def repeat_cycle(cycle: Cycle, times: int) -> Cycle:
-    """The cycle driven ``times`` times back to back (one schedule)."""
-    return cycle.repeat(times)
-
-
-def _test_mass(vehicle: Vehicle, test: str) -> Vehicle:
+def at_test_mass(vehicle: Vehicle, test: str) -> Vehicle:
+    """The vehicle at its mass for a test (``body.test_mass_kg[test]``), if it has one."""
     m = vehicle.body.test_mass_kg.get(test)
     return vehicle.with_overrides({"body.mass_kg": m}) if m else vehicle
 
 
 def nedc_test(vehicle: Vehicle, aux: str | None, dt_s: float = 0.1):
     """The paper's NEDC test (section 3.1.1): two NEDCs from full charge."""
-    v = _test_mass(vehicle, "nedc")
-    return simulate(v, repeat_cycle(load_cycle("nedc"), NEDC_REPEATS), dt_s=dt_s, aux=aux,
+    v = at_test_mass(vehicle, "nedc")
+    return simulate(v, load_cycle("nedc").repeat(NEDC_REPEATS), dt_s=dt_s, aux=aux,
                     soc_start=NEDC_SOC_START)
 
 
 def epa_test(vehicle: Vehicle, cycle: str, aux: str | None, dt_s: float = 0.1):
     """One EPA cycle of the paper's section 3.1.2."""
-    return simulate(_test_mass(vehicle, "epa"), cycle, dt_s=dt_s, aux=aux)
+    return simulate(at_test_mass(vehicle, "epa"), cycle, dt_s=dt_s, aux=aux)
 
 
 def table4(vehicle: Vehicle, dt_s: float = 0.1) -> dict[str, dict[str, float]]:

@@ -2,7 +2,7 @@
 
 Figures printed:
 
-1. one UDDS-to-depletion run of the BEV (``evsim.depletion.range_to_depletion``),
+1. one UDDS-to-depletion run of the BEV (``evsim.studies.depletion.range_to_depletion``),
    at the range step (0.2 s) and at 0.1 s;
 2. ``evsim range --cycle udds --samples N`` in-process (``range_uncertainty``): the
    wall time of the point estimate and N Monte Carlo samples, with the threads used;
@@ -18,9 +18,9 @@ import os
 import statistics
 import time
 
-from evsim.depletion import range_to_depletion
-from evsim.montecarlo import range_uncertainty
 from evsim.procedures.label import label
+from evsim.studies.depletion import range_to_depletion
+from evsim.studies.montecarlo import range_uncertainty
 
 BEV = "bmw-i3-2014-bev"
 

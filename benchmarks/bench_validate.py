@@ -14,7 +14,7 @@ from pathlib import Path
 
 import evsim
 from evsim.io import read_trip
-from evsim.validation import SimOptions, simulate_trip
+from evsim.studies.validation import SimOptions, simulate_trip
 
 ROOT = Path(__file__).resolve().parents[1] / "data" / "measured"
 FILES = [ROOT / "tum_bmw_i3_trips" / "TripA06.csv.gz",

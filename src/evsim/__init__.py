@@ -7,14 +7,42 @@ consumption modelling and estimation - A case study", Int J Energy Res 45
 >>> import evsim
 >>> r = evsim.simulate(evsim.load_vehicle("bmw-i3-2014-rex"), evsim.load_cycle("udds"))
 >>> r.summary["consumption_wh_per_km"]  # doctest: +SKIP
+
+The public names are loaded on first use: ``import evsim`` itself loads neither
+numba nor pydantic nor pandas, so the command line starts quickly and each command
+loads only what it needs.
 """
 
-from .cycles import Cycle, list_cycles, load_cycle
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+from ._version import __version__ as __version__
 from .errors import EvsimInputError
-from .io import Trip, read_trip
-from .results import Result
-from .simulate import simulate
-from .vehicle import Vehicle, list_presets, load_vehicle
+
+if TYPE_CHECKING:
+    from .cycles import list_cycles, load_cycle
+    from .io import Trip, read_trip
+    from .results import Result
+    from .schedule import Cycle
+    from .simulation import simulate
+    from .vehicle.loading import list_presets, load_vehicle
+    from .vehicle.schema import Vehicle
+
+#: Where each public name is defined.
+_WHERE = {
+    "Cycle": "schedule",
+    "list_cycles": "cycles",
+    "load_cycle": "cycles",
+    "Trip": "io",
+    "read_trip": "io",
+    "Result": "results",
+    "simulate": "simulation",
+    "Vehicle": "vehicle.schema",
+    "list_presets": "vehicle.loading",
+    "load_vehicle": "vehicle.loading",
+}
 
 __all__ = [
     "Cycle",
@@ -29,4 +57,16 @@ __all__ = [
     "read_trip",
     "simulate",
 ]
-__version__ = "0.1.0"
+
+
+def __getattr__(name: str) -> Any:
+    module = _WHERE.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_WHERE))

@@ -19,8 +19,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from .errors import EvsimInputError
-from .io import MeasuredDataWarning
+from .errors import EvsimInputError, MeasuredDataWarning
 
 
 def _float_arg(text: str, what: str) -> float:
@@ -129,7 +128,7 @@ def _vehicle_overrides(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _vehicle_from_args(args: argparse.Namespace) -> Any:
-    from .vehicle import load_vehicle
+    from .vehicle.loading import load_vehicle
 
     overrides = _vehicle_overrides(args)
     return load_vehicle(args.vehicle, overrides or None)
@@ -147,7 +146,7 @@ def _conditions(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from .simulate import simulate
+    from .simulation import simulate
 
     vehicle = _vehicle_from_args(args)
     dt = _float_arg(args.dt, "--dt")
@@ -207,14 +206,14 @@ def _parse_phases(text: str | None) -> list[int] | None:
 
 
 def _sim_options(args: argparse.Namespace) -> Any:
-    from .validation import SimOptions
+    from .studies.validation import SimOptions
 
     return SimOptions(dt_s=_float_arg(args.dt, "--dt"), phases=_parse_phases(args.phases),
                       **_conditions(args))
 
 
 def _cmd_validate(args: argparse.Namespace) -> int:
-    from .validation import compare, format_table, load_trips, summarise
+    from .studies.validation import compare, format_table, load_trips, summarise
 
     vehicle = _vehicle_from_args(args)
     opts = _sim_options(args)
@@ -262,8 +261,8 @@ def _unique_stems(names: list[str]) -> list[str]:
 
 
 def _cmd_calibrate(args: argparse.Namespace) -> int:
-    from .calibration import calibrate, calibrated_vehicle_yaml, parse_params
-    from .validation import format_table, load_trips
+    from .studies.calibration import calibrate, calibrated_vehicle_yaml, parse_params
+    from .studies.validation import format_table, load_trips
 
     params = parse_params(args.params)
     base = _vehicle_from_args(args)
@@ -300,9 +299,9 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
 
 
 def _cmd_estimate(args: argparse.Namespace) -> int:
-    from .estimation import check_every, replay
-    from .simulate import DT_MAX_S, DT_MIN_S
-    from .validation import load_trips
+    from .simulation import DT_MAX_S, DT_MIN_S
+    from .studies.estimation import check_every, replay
+    from .studies.validation import load_trips
 
     vehicle = _vehicle_from_args(args)
     opts = _sim_options(args)
@@ -333,7 +332,7 @@ def _cmd_paper(args: argparse.Namespace) -> int:
 
 
 def _cmd_range(args: argparse.Namespace) -> int:
-    from .montecarlo import load_uncertainty, range_uncertainty
+    from .studies.montecarlo import load_uncertainty, range_uncertainty
 
     vehicle = _vehicle_from_args(args)
     samples = _int_arg(args.samples, "--samples", 0, 1_000_000)
@@ -412,7 +411,7 @@ def _cmd_cycles(args: argparse.Namespace) -> int:
 
 
 def _cmd_vehicles(args: argparse.Namespace) -> int:
-    from .vehicle import list_presets, load_vehicle
+    from .vehicle.loading import list_presets, load_vehicle
 
     rows = []
     for name in list_presets():
@@ -463,7 +462,7 @@ class _Parser(argparse.ArgumentParser):
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``evsim`` command."""
-    from . import __version__
+    from ._version import __version__
 
     p = _Parser(prog="evsim", description="Forward-looking EV energy "
                 "simulation (Miri, Fotouhi & Ewin 2021).")
@@ -543,7 +542,7 @@ def build_parser() -> argparse.ArgumentParser:
     rg.add_argument("--samples", default="1000", help="Monte Carlo samples (0: point only)")
     rg.add_argument("--seed", default=None, help="random seed, for a reproducible band")
     rg.add_argument("--uncertainty", metavar="FILE.yaml", default=None,
-                    help="distributions replacing the shipped ones (evsim.montecarlo)")
+                    help="distributions replacing the shipped ones (evsim.studies.montecarlo)")
     rg.add_argument("--spread-scale", default="1", metavar="K",
                     help="multiply every distribution's spread by K (default 1)")
     rg.add_argument("--dt", default="0.2", help="time step in s (default 0.2)")

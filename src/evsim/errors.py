@@ -1,8 +1,10 @@
-"""Errors that evsim reports to users.
+"""Errors and warnings that evsim reports to users.
 
 Every problem with user input (a file, a field in it, a value) is raised as
 :class:`EvsimInputError`. The command-line interface turns it into a one-line
-message and exit code 1, without a traceback.
+message and exit code 1, without a traceback. A measured file that reads but looks
+implausible in part gives a :class:`MeasuredDataWarning`, which the command line
+prints as one line too.
 """
 
 from __future__ import annotations
@@ -43,3 +45,11 @@ class EvsimInputError(ValueError):
             parts.append(f"value {value!r}")
         prefix = ": ".join(parts)
         super().__init__(f"{prefix}: {message}" if prefix else message)
+
+
+class MeasuredDataWarning(UserWarning):
+    """A measured file was read, but part of it looks implausible.
+
+    The details (which column, which interval, what was done) are also in the trip's
+    ``meta["warnings"]``.
+    """

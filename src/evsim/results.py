@@ -8,23 +8,23 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from . import kernel as kn
+from .core.layouts import CHANNELS
+from .errors import EvsimInputError
 from .physics.energy import battery_energy_wh, consumption_wh_per_km
+from .units import J_PER_WH, MPS_TO_KMH
 
 if TYPE_CHECKING:
     import pandas as pd
 
     from .cycles import Cycle
-    from .vehicle import Vehicle
+    from .vehicle.schema import Vehicle
 
-J_PER_WH = 3600.0
-
-#: The energy breakdown: name -> accumulator of the kernel.
+#: The energy breakdown: name -> total of the loop (:data:`evsim.core.layouts.TOTALS`).
 BREAKDOWN = {
-    "aero": kn.A_AERO, "rolling": kn.A_ROLL, "grade": kn.A_GRADE, "inertia": kn.A_INERTIA,
-    "friction_brakes": kn.A_FRIC, "motor_inverter_losses": kn.A_MLOSS,
-    "transmission_losses": kn.A_TLOSS, "battery_losses": kn.A_BLOSS,
-    "auxiliaries": kn.A_AUX, "regen_recovered": kn.A_REGEN,
+    "aero": "aero_j", "rolling": "rolling_j", "grade": "grade_j", "inertia": "inertia_j",
+    "friction_brakes": "friction_brakes_j", "motor_inverter_losses": "motor_inverter_losses_j",
+    "transmission_losses": "transmission_losses_j", "battery_losses": "battery_losses_j",
+    "auxiliaries": "auxiliaries_j", "regen_recovered": "regen_j",
 }
 
 #: Terms of the breakdown whose sum is the net battery terminal energy.
@@ -55,8 +55,11 @@ class Result:
     cycle: Cycle
     dt_s: float
     time_s: np.ndarray
-    data: np.ndarray
-    acc: np.ndarray
+    #: The channels, a row a step (:data:`evsim.core.layouts.CHANNELS`); None when the
+    #: run kept only its totals (``record="summary"``).
+    data: np.ndarray | None
+    #: The run's totals, one record of :data:`evsim.core.layouts.TOTALS`.
+    totals: np.void
     aux_devices: list[str] = field(default_factory=list)
     aux_device_power_w: float = 0.0
     aux_power_w: float = 0.0
@@ -65,21 +68,45 @@ class Result:
     #: Conditions of the run: ``ambient_c`` (mean), ``cabin_setpoint_c``,
     #: ``charger_efficiency``, ``dynamometer``, ``air_density_kgpm3`` (mean).
     conditions: dict[str, Any] = field(default_factory=dict)
-    #: Why the run ended (:data:`evsim.kernel.STOP_REASONS`): the end of the schedule
-    #: unless it was run with stop conditions (to depletion).
+    #: Why the run ended (:data:`evsim.core.layouts.STOP_REASONS`): the end of the
+    #: schedule unless it was run with stop conditions (to depletion).
     stop_reason: str = "end_of_schedule"
+    #: ``forward`` (a driver follows the trace) or ``backward`` (the speed follows it).
+    mode: str = "forward"
+    #: Distance of the schedule over the time run [km].
+    schedule_distance_km: float = 0.0
 
     def channel(self, name: str) -> np.ndarray:
-        """One time series by its name in :data:`evsim.kernel.CHANNELS`."""
-        return self.data[:, kn.CHANNELS.index(name)]
+        """One time series by its name in :data:`evsim.core.layouts.CHANNELS`."""
+        if self.data is None:
+            raise EvsimInputError("this run kept no time series (record='summary')",
+                                  field="record", value="summary")
+        if name not in (CHANNELS.names or ()):
+            raise EvsimInputError("no such channel", field="channel", value=name)
+        return self.data[name]
 
-    def _wh(self, idx: int) -> float:
-        return float(self.acc[idx] / J_PER_WH)
+    def _wh(self, name: str) -> float:
+        return float(self.totals[name] / J_PER_WH)
 
     @property
     def distance_km(self) -> float:
         """Distance driven [km]."""
-        return float(self.acc[kn.A_DIST] / 1000.0)
+        return float(self.totals["distance_m"] / 1000.0)
+
+    @property
+    def soc_start(self) -> float:
+        """State of charge at the start [-]."""
+        return float(self.totals["soc_start"])
+
+    @property
+    def soc_end(self) -> float:
+        """State of charge at the end [-]."""
+        return float(self.totals["soc_end"])
+
+    @property
+    def chemical_energy_wh(self) -> float:
+        """Chemical energy the cells gave up, ``integral(V_OC*I_eff) dt`` [W h]."""
+        return self._wh("chemical_j")
 
     @property
     def released_energy_wh(self) -> float:
@@ -87,18 +114,17 @@ class Result:
 
         An upper bound of what regeneration can return.
         """
-        return self._wh(kn.A_RELEASED)
+        return self._wh("released_j")
 
     @property
     def regen_wheel_energy_wh(self) -> float:
         """Energy taken from the wheels by regenerative braking [W h]."""
-        return self._wh(kn.A_REGEN_WHEEL)
+        return self._wh("regen_wheel_j")
 
     @property
     def battery_energy_wh(self) -> float:
         """Net energy out of the battery terminals (eq 2), discharge minus charge [W h]."""
-        net, _, _ = battery_energy_wh(self.channel("battery_power_w"), self.dt_s)
-        return net
+        return battery_energy_wh(self._wh("battery_out_j"), self._wh("battery_in_j"))
 
     @property
     def hvac_energy_wh(self) -> float:
@@ -120,7 +146,7 @@ class Result:
 
     @property
     def breakdown_wh(self) -> dict[str, float]:
-        return {name: self._wh(idx) for name, idx in BREAKDOWN.items()}
+        return {name: self._wh(field) for name, field in BREAKDOWN.items()}
 
     @property
     def audit(self) -> dict[str, float]:
@@ -135,31 +161,20 @@ class Result:
     @property
     def speed_error_kmh(self) -> np.ndarray:
         """Actual minus reference speed at each step [km/h]."""
-        return (self.channel("speed_mps") - self.channel("speed_ref_mps")) * 3.6
+        return (self.channel("speed_mps") - self.channel("speed_ref_mps")) * MPS_TO_KMH
 
-    def speed_tolerance_violation_s(self, speed_tol_kmh: float = 2.0,
-                                    time_tol_s: float = 1.0) -> float:
-        """Time spent outside the drive-trace tolerance band [s].
-
-        The band of the test regulations (UNECE R83/R101, 40 CFR 86.115): at each
-        moment the speed must be within ``speed_tol_kmh`` of some point of the
-        schedule no more than ``time_tol_s`` away.
-        """
-        from numpy.lib.stride_tricks import sliding_window_view
-
-        ref = self.channel("speed_ref_mps") * 3.6
-        v = self.channel("speed_mps") * 3.6
-        half = round(time_tol_s / self.dt_s)
-        padded = np.pad(ref, half, mode="edge")
-        win = sliding_window_view(padded, 2 * half + 1)
-        outside = (v > win.max(axis=1) + speed_tol_kmh) | (v < win.min(axis=1) - speed_tol_kmh)
-        return float(np.count_nonzero(outside) * self.dt_s)
+    @property
+    def speed_tolerance_violation_s(self) -> float:
+        """Time spent outside the drive-trace tolerance band [s]: at each moment the
+        speed must be within 2 km/h of some point of the schedule no more than 1 s away
+        (UNECE R83/R101, 40 CFR 86.115; counted by the loop)."""
+        return float(self.totals["speed_band_outside_steps"] * self.dt_s)
 
     @property
     def summary(self) -> dict[str, Any]:
-        err = self.speed_error_kmh
-        soc = self.channel("soc")
         e = self.battery_energy_wh
+        err_max = float(self.totals["speed_error_max_mps"] * MPS_TO_KMH)
+        err_min = float(self.totals["speed_error_min_mps"] * MPS_TO_KMH)
         return {
             "vehicle": self.vehicle.name,
             "cycle": self.cycle.name,
@@ -170,11 +185,11 @@ class Result:
             "mass_kg": self.vehicle.body.mass_kg,
             "battery_energy_wh": e,
             "consumption_wh_per_km": consumption_wh_per_km(e, self.distance_km),
-            "traction_energy_wh": self._wh(kn.A_TRAC),
-            "regen_energy_wh": self._wh(kn.A_REGEN),
-            "aux_energy_wh": self._wh(kn.A_AUX),
-            "battery_out_wh": self._wh(kn.A_BOUT),
-            "battery_in_wh": self._wh(kn.A_BIN),
+            "traction_energy_wh": self._wh("traction_j"),
+            "regen_energy_wh": self._wh("regen_j"),
+            "aux_energy_wh": self._wh("auxiliaries_j"),
+            "battery_out_wh": self._wh("battery_out_j"),
+            "battery_in_wh": self._wh("battery_in_j"),
             "aux_devices": list(self.aux_devices),
             "aux_device_power_w": self.aux_device_power_w,
             "aux_extra_power_w": self.aux_power_w,
@@ -184,12 +199,15 @@ class Result:
             "hvac_energy_wh": self.hvac_energy_wh,
             "charger_efficiency": self.conditions.get("charger_efficiency"),
             "wall_energy_wh": self.wall_energy_wh,
-            "soc_start": float(soc[0]),
-            "soc_end": float(soc[-1]),
-            "max_speed_error_kmh": float(np.max(np.abs(err))),
-            "max_speed_error_pos_kmh": float(np.max(err)),
-            "max_speed_error_neg_kmh": float(np.min(err)),
-            "speed_tolerance_violation_s": self.speed_tolerance_violation_s(),
+            "soc_start": self.soc_start,
+            "soc_end": self.soc_end,
+            "max_speed_error_kmh": max(err_max, -err_min),
+            "max_speed_error_pos_kmh": err_max,
+            "max_speed_error_neg_kmh": err_min,
+            "speed_tolerance_violation_s": self.speed_tolerance_violation_s,
+            "mode": self.mode,
+            "trace_short_s": float(self.totals["limited_below_trace_s"]),
+            "trace_short_km": max(self.schedule_distance_km - self.distance_km, 0.0),
             "energy_balance_residual_pct": self.audit["residual_pct"],
             "breakdown_wh": self.breakdown_wh,
         }
@@ -198,11 +216,11 @@ class Result:
         """The time series, one row per step, indexed by ``time_s``."""
         import pandas as pd
 
-        df = pd.DataFrame(self.data, columns=list(kn.CHANNELS))
+        df = pd.DataFrame({name: self.channel(name) for name in CHANNELS.names or ()})
         df.insert(0, "time_s", self.time_s)
-        df["speed_kmh"] = df["speed_mps"] * 3.6
-        df["speed_ref_kmh"] = df["speed_ref_mps"] * 3.6
-        df["battery_energy_wh"] = np.cumsum(df["battery_power_w"].to_numpy()) * self.dt_s / 3600
+        df["speed_kmh"] = df["speed_mps"] * MPS_TO_KMH
+        df["speed_ref_kmh"] = df["speed_ref_mps"] * MPS_TO_KMH
+        df["battery_energy_wh"] = np.cumsum(df["battery_power_w"].to_numpy()) * self.dt_s / J_PER_WH
         return df.set_index("time_s")
 
     def plot(self, path: str | Path | None = None, *, fmt: str | None = None):
@@ -228,8 +246,8 @@ class Result:
 
         t = self.time_s
         fig, axes = plt.subplots(3, 1, figsize=(10, 7.5), sharex=True)
-        axes[0].plot(t, self.channel("speed_ref_mps") * 3.6, label="reference", lw=1.0)
-        axes[0].plot(t, self.channel("speed_mps") * 3.6, label="simulated", lw=1.0, ls="--")
+        axes[0].plot(t, self.channel("speed_ref_mps") * MPS_TO_KMH, label="reference", lw=1.0)
+        axes[0].plot(t, self.channel("speed_mps") * MPS_TO_KMH, label="simulated", lw=1.0, ls="--")
         axes[0].set_ylabel("speed [km/h]")
         axes[0].legend(loc="upper right")
         axes[1].plot(t, self.channel("battery_power_w") / 1000.0, lw=0.8)

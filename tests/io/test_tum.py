@@ -311,7 +311,7 @@ def test_payload_from_note(note, kg):
 
 def test_validate_adds_the_stated_payload(write_tum, tmp_path):
     from evsim import load_vehicle
-    from evsim.validation import Comparison, SimOptions, simulate_trip
+    from evsim.studies.validation import Comparison, SimOptions, simulate_trip
 
     rows = [[round(0.1 * i, 1), min(3.6 * 0.1 * i, 50.0), 500, 400.0, -10.0, 80.0, 0.0, 0.0,
              20.0, 25.0] for i in range(600)]

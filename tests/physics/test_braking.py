@@ -16,12 +16,12 @@ from evsim.physics.braking import (
     max_braking_force_n,
     regen_deceleration_factor,
     regen_motor_torque_nm,
-    regen_power_w,
     regen_soc_factor,
     regen_speed_factor,
     regen_torque_limit_nm,
     series_brake_split,
 )
+from evsim.physics.machine import shaft_power_w
 
 MASS = 1390.0
 PHI = 0.8
@@ -59,12 +59,12 @@ def test_regen_motor_torque_energy_balance():
     # (power flows wheel -> motor): 2727.18 N * 20 m/s * 0.97 = 52907.292 W.
     torque = regen_motor_torque_nm(2727.18, R_D, GEAR, ETA_G)
     omega = GEAR * 20.0 / R_D
-    assert regen_power_w(torque, omega) == pytest.approx(52907.292, rel=REL)
+    assert shaft_power_w(-torque, omega) == pytest.approx(-52907.292, rel=REL)
 
 
 def test_regen_power_eq5():
-    # P = T * omega = 100 N m * 500 rad/s = 50 000 W
-    assert regen_power_w(100.0, 500.0) == pytest.approx(50000.0, rel=REL)
+    # eq 5, P_Br = T_Br * omega = 100 N m * 500 rad/s = 50 000 W (negative: braking)
+    assert shaft_power_w(-100.0, 500.0) == pytest.approx(-50000.0, rel=REL)
 
 
 P_MAX_REGEN_MOTOR = 55000.0 * 0.97  # 55 kW at the wheels * 0.97 = 53 350 W (paper: "about 53 kW")

@@ -11,11 +11,8 @@ import math
 import pytest
 
 from evsim.physics.dynamics import (
-    LBF_TO_N,
-    MPH_TO_MPS,
     aerodynamic_drag_n,
     coastdown_force_n,
-    coastdown_si_from_lbf,
     grade_angle_rad,
     grade_resistance_n,
     inertia_resistance_n,
@@ -24,6 +21,7 @@ from evsim.physics.dynamics import (
     transmission_resistance_n,
     wheel_power_w,
 )
+from evsim.units import coastdown_si_from_lbf
 
 MASS = 1390.0
 G_ACC = 9.81
@@ -35,12 +33,6 @@ ETA_G = 0.97
 
 # rel 1e-12 unless stated: a few float operations, no approximation.
 REL = 1e-12
-
-
-def test_unit_constants_are_exact_definitions():
-    # 1 lbf = 0.45359237 kg * 9.80665 m/s2 = 4.4482216152605 N; 1 mph = 1609.344 m / 3600 s
-    assert LBF_TO_N == 4.4482216152605
-    assert MPH_TO_MPS == 0.44704
 
 
 def test_grade_angle():
@@ -168,24 +160,6 @@ def test_eq27_eq22_consistency_gearbox_loss():
 
 # EPA MY2014 BMW i3 BEV target coefficients (evsim's bmw-i3-2014-bev vehicle file)
 A_LBF, B_LBF, C_LBF = 22.9, 0.346, 0.01626
-
-
-def test_coastdown_unit_conversion():
-    # 1 lbf = 4.4482216152605 N; 1 lbf/mph = 4.4482216152605/0.44704 = 9.950388 N/(m/s);
-    # 1 lbf/mph2 = 4.4482216152605/0.44704^2 = 4.4482216152605/0.1998447616 = 22.258385 N/(m/s)^2
-    a, b, c = coastdown_si_from_lbf(1.0, 1.0, 1.0)
-    assert a == pytest.approx(4.4482216152605, rel=1e-15)  # rel 1e-15: single product by 1
-    assert b == pytest.approx(9.950388, abs=1e-6)  # abs 1e-6: hand value to 6 decimals
-    assert c == pytest.approx(22.258385, abs=1e-6)  # abs 1e-6: hand value to 6 decimals
-
-
-def test_coastdown_i3_coefficients():
-    # A = 22.9 lbf * 4.4482216152605 = 101.864275 N
-    # B = 0.346 * 9.950388 = 3.442834 N/(m/s); C = 0.01626 * 22.258385 = 0.361921 N/(m/s)^2
-    a, b, c = coastdown_si_from_lbf(A_LBF, B_LBF, C_LBF)
-    assert a == pytest.approx(101.864275, abs=1e-6)  # abs 1e-6: hand value to 6 decimals
-    assert b == pytest.approx(3.442834, abs=1e-6)  # abs 1e-6: hand value to 6 decimals
-    assert c == pytest.approx(0.361921, abs=1e-6)  # abs 1e-6: hand value to 6 decimals
 
 
 def test_coastdown_force_at_50_mph_matches_epa_formula_in_lbf():

@@ -8,10 +8,10 @@ import math
 import pytest
 
 from evsim.physics.transmission import (
-    efficiency_regenerative,
-    efficiency_traction,
+    motor_power_regen_w,
     motor_speed_radps,
     tractive_force_n,
+    wheel_power_traction_w,
 )
 
 GEAR = 9.7
@@ -51,16 +51,16 @@ def test_tractive_power_is_motor_power_times_eta():
     assert tractive_force_n(100.0, GEAR, ETA_G, R_D) * 20.0 == pytest.approx(51726.22, abs=0.01)
 
 
-def test_efficiency_traction_eq19():
-    # motor 100 N m at 500 rad/s (50 kW); wheels: T = 100*9.7*0.97 = 940.9 N m at
-    # 500/9.7 rad/s -> 940.9*500/9.7 = 48 500 W -> eta = 48 500/50 000 = 0.97
-    # rel 1e-12: float round off only
-    eta = efficiency_traction(940.9, 500.0 / 9.7, 100.0, 500.0)
-    assert eta == pytest.approx(0.97, rel=1e-12)
+def test_wheel_power_traction_eq19():
+    # motor 100 N m at 500 rad/s (50 kW); eq 19, eta_G = P_w/P_m, gives the wheels
+    # 0.97 * 50 000 = 48 500 W (e.g. T = 100*9.7*0.97 = 940.9 N m at 500/9.7 rad/s)
+    # rel 1e-12: one product, round off only
+    assert wheel_power_traction_w(50_000.0, 0.97) == pytest.approx(48_500.0, rel=1e-12)
+    assert wheel_power_traction_w(50_000.0, 0.97) == pytest.approx(940.9 * 500.0 / 9.7,
+                                                                   rel=1e-12)
 
 
-def test_efficiency_regenerative_eq20():
-    # regeneration: wheel 1000 N m at 50 rad/s = 50 000 W in; motor receives
-    # 0.97 * 50 000 = 48 500 W, e.g. 97 N m at 500 rad/s -> eta = 48 500/50 000 = 0.97
-    eta = efficiency_regenerative(1000.0, 50.0, 97.0, 500.0)
-    assert eta == pytest.approx(0.97, rel=1e-12)  # rel 1e-12: float round off only
+def test_motor_power_regen_eq20():
+    # regeneration: wheel 1000 N m at 50 rad/s = 50 000 W in; eq 20, eta_G = P_m/P_w,
+    # gives the motor 0.97 * 50 000 = 48 500 W (e.g. 97 N m at 500 rad/s)
+    assert motor_power_regen_w(50_000.0, 0.97) == pytest.approx(97.0 * 500.0, rel=1e-12)

@@ -20,8 +20,8 @@ from __future__ import annotations
 from collections.abc import Iterable
 from pathlib import Path
 
-from ..errors import EvsimInputError
-from ._common import MeasuredDataWarning, decode_text, first_line, norm_name, read_bytes
+from ..errors import EvsimInputError, MeasuredDataWarning
+from ._common import decode_text, first_line, norm_name, read_bytes
 from .anl_d3 import parse_anl_d3, read_anl_d3
 from .generic import parse_generic_csv, read_generic_csv
 from .gpx import parse_gpx, read_gpx

@@ -31,14 +31,6 @@ GZIP_MAGIC = b"\x1f\x8b"
 SPEED_NOISE_MPS = 0.1
 
 
-class MeasuredDataWarning(UserWarning):
-    """A measured file was read, but part of it looks implausible.
-
-    The details (which column, which interval, what was done) are also in the trip's
-    ``meta["warnings"]``.
-    """
-
-
 def trip_name(path: str | Path) -> str:
     """The file's name without ``.gz`` and without its extension."""
     name = Path(path).name

@@ -54,8 +54,8 @@ from typing import Any
 
 import numpy as np
 
-from ..cycles import MPH_TO_MPS
 from ..errors import EvsimInputError
+from ..units import MPH_TO_MPS
 from ._common import (
     SPEED_NOISE_MPS,
     check_speed,

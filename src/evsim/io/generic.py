@@ -36,8 +36,8 @@ from typing import Any
 
 import numpy as np
 
-from ..cycles import SPEED_COLUMNS
 from ..errors import EvsimInputError
+from ..schedule import SPEED_COLUMNS
 from ._common import (
     check_range,
     check_speed,

@@ -2,7 +2,7 @@
 
 A :class:`Trip` holds the measured speed against time, plus whatever else the source
 recorded (elevation, grade, extra HV loads, ambient and battery temperature, battery power,
-state of charge). :meth:`Trip.to_cycle` turns it into a :class:`~evsim.cycles.Cycle` the
+state of charge). :meth:`Trip.to_cycle` turns it into a :class:`~evsim.schedule.Cycle` the
 simulator runs; :attr:`Trip.measured_battery_energy_wh` is the figure to compare the
 simulated battery energy with.
 
@@ -17,8 +17,9 @@ from typing import Any
 
 import numpy as np
 
-from ..cycles import Cycle, trace_distance_km
 from ..errors import EvsimInputError
+from ..schedule import Cycle, trace_distance_km
+from ..units import J_PER_WH
 from .grade import DEFAULT_WINDOW_M, grade_from_elevation
 
 #: Formats a trip can come from (``Trip.format``).
@@ -180,7 +181,7 @@ class Trip:
         """
         if self.battery_power_w is None:
             return None
-        return float(np.trapezoid(self.battery_power_w, self.time_s) / 3600.0)
+        return float(np.trapezoid(self.battery_power_w, self.time_s) / J_PER_WH)
 
     def grade(self, window_m: float = DEFAULT_WINDOW_M) -> np.ndarray | None:
         """The grade the cycle gets [%]: as given, else from elevation, else None.

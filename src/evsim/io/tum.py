@@ -74,11 +74,10 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from ..cycles import KMH_TO_MPS
-from ..errors import EvsimInputError
+from ..errors import EvsimInputError, MeasuredDataWarning
+from ..units import KMH_TO_MPS
 from ._common import (
     SPEED_NOISE_MPS,
-    MeasuredDataWarning,
     Table,
     check_speed,
     check_time,
@@ -245,7 +244,7 @@ def parse_tum(raw: bytes, src: str, *, heating: str = "auto") -> Trip:
 
     _overview(Path(src), name, meta)
     # The extra load is the climate system's (heater + compressor): a climate model
-    # replaces it rather than adds to it (evsim.validation.simulate_trip).
+    # replaces it rather than adds to it (evsim.studies.validation.simulate_trip).
     meta["aux_is_climate"] = aux is not None
     soc = channels["soc"] / 100.0 if channels["soc"] is not None else None
     return Trip(name=name, source=src, format="tum", time_s=t, speed_mps=v,

@@ -23,3 +23,5 @@ References
    modelling and estimation - A case study", Int J Energy Res 45 (2021)
    501-520, doi:10.1002/er.5700.
 """
+
+from ..core import cache as _cache  # noqa: F401  (installs the cache locators first)

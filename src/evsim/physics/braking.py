@@ -91,25 +91,6 @@ def regen_motor_torque_nm(regen_force_n: float, wheel_radius_m: float, gear_rati
 
 
 @njit(cache=True)
-def regen_power_w(torque_nm: float, motor_speed_radps: float) -> float:
-    """Motor braking power, eq 5: ``P_Br = T_Br*omega_motor``.
-
-    Parameters
-    ----------
-    torque_nm : float
-        Motor braking torque [N m].
-    motor_speed_radps : float
-        Motor speed [rad/s].
-
-    Returns
-    -------
-    float
-        Braking power at the motor shaft [W].
-    """
-    return torque_nm * motor_speed_radps
-
-
-@njit(cache=True)
 def regen_torque_limit_nm(motor_speed_radps: float, max_regen_power_w: float,
                           envelope_torque_nm: float) -> float:
     """Largest motor braking torque allowed (the ``T_Br_Limited`` cases of section 2.2.2).

@@ -12,11 +12,6 @@ import math
 import numpy as np
 from numba import njit
 
-LBF_TO_N = 4.4482216152605
-"""One pound-force in newtons (exact by definition of the lbf)."""
-MPH_TO_MPS = 0.44704
-"""One mile per hour in m/s (exact)."""
-
 
 @njit(cache=True)
 def grade_angle_rad(grade_pct: float) -> float:
@@ -116,6 +111,31 @@ def inertia_resistance_n(rotating_inertia_factor: float, mass_kg: float,
 
 
 @njit(cache=True)
+def acceleration_mps2(net_force_n: float, rotating_inertia_factor: float,
+                      mass_kg: float) -> float:
+    """Acceleration that a net force gives the vehicle, eq 26 solved for ``a``.
+
+    ``R_I = delta*M*a`` is the force the inertia opposes; the net of the tractive,
+    braking and resisting forces accelerates the vehicle: ``a = F_net/(delta*M)``.
+
+    Parameters
+    ----------
+    net_force_n : float
+        Tractive force minus braking and resisting forces at the wheels [N].
+    rotating_inertia_factor : float
+        delta [-].
+    mass_kg : float
+        M [kg].
+
+    Returns
+    -------
+    float
+        a [m/s^2].
+    """
+    return net_force_n / (rotating_inertia_factor * mass_kg)
+
+
+@njit(cache=True)
 def transmission_resistance_n(rolling_n: float, aero_n: float, grade_n: float, inertia_n: float,
                               gear_efficiency: float) -> float:
     """Transmission resistance, eq 27: ``R_T = (R_R + R_A + R_theta + R_I)*(1 - eta_G)/eta_G``.
@@ -143,7 +163,7 @@ def coastdown_force_n(speed_mps: float, a_n: float, b_n_per_mps: float,
         Vehicle speed V [m/s] (magnitude used; the force opposes motion).
     a_n, b_n_per_mps, c_n_per_mps2 : float
         Coefficients in SI units [N], [N/(m/s)], [N/(m/s)^2]; see
-        :func:`coastdown_si_from_lbf`.
+        :func:`evsim.units.coastdown_si_from_lbf`.
 
     Returns
     -------
@@ -154,18 +174,30 @@ def coastdown_force_n(speed_mps: float, a_n: float, b_n_per_mps: float,
     return a_n + b_n_per_mps * v + c_n_per_mps2 * v * v
 
 
-def coastdown_si_from_lbf(a_lbf: float, b_lbf_per_mph: float,
-                          c_lbf_per_mph2: float) -> tuple[float, float, float]:
-    """Convert EPA coast-down coefficients (lbf, lbf/mph, lbf/mph^2) to SI.
+@njit(cache=True)
+def coastdown_aero_n(speed_mps: float, c_n_per_mps2: float, air_density_kgpm3: float,
+                     reference_air_density_kgpm3: float) -> float:
+    """The aerodynamic (C) term of a coast-down road load at another air density.
+
+    ``F_C = C*V^2*rho/rho_ref``: the C term is drag, which scales with the air
+    density; ``rho_ref`` is the density the coefficients were corrected to (SAE
+    J1263 standard conditions). Not part of the paper.
+
+    Parameters
+    ----------
+    speed_mps : float
+        Vehicle speed V [m/s].
+    c_n_per_mps2 : float
+        C [N/(m/s)^2].
+    air_density_kgpm3, reference_air_density_kgpm3 : float
+        rho and rho_ref [kg/m^3].
 
     Returns
     -------
-    tuple of float
-        ``(A [N], B [N/(m/s)], C [N/(m/s)^2])``.
+    float
+        F_C [N].
     """
-    return (a_lbf * LBF_TO_N,
-            b_lbf_per_mph * LBF_TO_N / MPH_TO_MPS,
-            c_lbf_per_mph2 * LBF_TO_N / MPH_TO_MPS**2)
+    return c_n_per_mps2 * speed_mps * speed_mps * air_density_kgpm3 / reference_air_density_kgpm3
 
 
 def rolling_temperature_factor(ambient_c: float | np.ndarray, coefficient_per_k: float,

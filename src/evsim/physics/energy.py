@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import numpy as np
+from numba import njit
 
 
 def consumption_wh_per_km(energy_wh: float, distance_km: float) -> float:
@@ -25,26 +25,40 @@ def consumption_wh_per_km(energy_wh: float, distance_km: float) -> float:
     return energy_wh / distance_km
 
 
-def battery_energy_wh(battery_power_w: np.ndarray, dt_s: float) -> tuple[float, float, float]:
-    """Battery energy output, eq 2: ``E_bat = (int P_b-out - int P_b-in)/3600``.
-
-    ``P_b-out`` (eq 3) is the power drawn while it is positive, ``P_b-in`` the
-    power returned while it is negative (regeneration), each integrated over a
-    step held constant (the same rectangle rule as the simulation kernel).
+@njit(cache=True)
+def battery_power_split_w(battery_power_w: float) -> tuple[float, float]:
+    """Battery power out and in, eq 3: ``P_b-out`` while the battery discharges,
+    ``P_b-in`` while it is charged (regeneration).
 
     Parameters
     ----------
-    battery_power_w : numpy.ndarray
-        Battery terminal power per step, positive on discharge [W].
-    dt_s : float
-        Time step [s].
+    battery_power_w : float
+        Battery terminal power, positive on discharge [W].
 
     Returns
     -------
-    net_wh, out_wh, in_wh : float
-        E_bat, the discharged and the recharged energy [W h].
+    out_w, in_w : float
+        ``P_b-out`` and ``P_b-in``, both >= 0 [W].
     """
-    p = np.asarray(battery_power_w, dtype=np.float64)
-    out_wh = float(np.sum(np.where(p > 0.0, p, 0.0)) * dt_s / 3600.0)
-    in_wh = float(-np.sum(np.where(p < 0.0, p, 0.0)) * dt_s / 3600.0)
-    return out_wh - in_wh, out_wh, in_wh
+    if battery_power_w >= 0.0:
+        return battery_power_w, 0.0
+    return 0.0, -battery_power_w
+
+
+def battery_energy_wh(energy_out_wh: float, energy_in_wh: float) -> float:
+    """Battery energy output, eq 2: ``E_bat = (int P_b-out dt - int P_b-in dt)/3600``.
+
+    The two integrals are summed step by step by the simulation (eq 3,
+    :func:`battery_power_split_w`, each power held over its step).
+
+    Parameters
+    ----------
+    energy_out_wh, energy_in_wh : float
+        Energy discharged and energy recharged [W h].
+
+    Returns
+    -------
+    float
+        E_bat, the net energy out of the battery terminals [W h].
+    """
+    return energy_out_wh - energy_in_wh

@@ -2,7 +2,7 @@
 
 The machine is described by its torque envelope (Figure 2C) and two 2-D
 efficiency maps over torque and speed, one for the machine and one for the
-inverter (Figure 2A-B). Both maps are looked up with :func:`evsim.tables.interp2`.
+inverter (Figure 2A-B). Both maps are looked up with :func:`evsim.core.tables.interp2`.
 """
 
 from __future__ import annotations
@@ -16,6 +16,28 @@ from numba import njit
 def rpm_from_radps(speed_radps: float) -> float:
     """Convert a rotational speed from rad/s to rpm."""
     return speed_radps * 30.0 / math.pi
+
+
+@njit(cache=True)
+def shaft_power_w(torque_nm: float, speed_radps: float) -> float:
+    """Mechanical power at the motor shaft, ``P = T*omega``.
+
+    With a braking torque this is eq 5, ``P_Br = T_Br*omega_motor`` (negative here:
+    the torque opposes the rotation and the machine generates).
+
+    Parameters
+    ----------
+    torque_nm : float
+        Motor torque, positive when motoring [N m].
+    speed_radps : float
+        Motor speed [rad/s].
+
+    Returns
+    -------
+    float
+        Shaft power, positive when motoring [W].
+    """
+    return torque_nm * speed_radps
 
 
 @njit(cache=True)

@@ -51,14 +51,45 @@ def tractive_force_n(motor_torque_nm: float, gear_ratio: float, gear_efficiency:
 
 
 @njit(cache=True)
-def efficiency_traction(wheel_torque_nm: float, wheel_speed_radps: float, motor_torque_nm: float,
-                        motor_speed_radps: float) -> float:
-    """Transmission efficiency in traction, eq 19: ``(T_w*omega_w)/(T_m*omega_m)``."""
-    return (wheel_torque_nm * wheel_speed_radps) / (motor_torque_nm * motor_speed_radps)
+def wheel_power_traction_w(motor_power_w: float, gear_efficiency: float) -> float:
+    """Power at the wheels in traction, eq 19 solved for it.
+
+    Eq 19 defines ``eta_G = (T_w*omega_w)/(T_m*omega_m)`` while the motor drives the
+    wheels, so ``P_w = eta_G*P_m``.
+
+    Parameters
+    ----------
+    motor_power_w : float
+        Shaft power the motor gives to the gearbox, T_m*omega_m [W].
+    gear_efficiency : float
+        eta_G [-].
+
+    Returns
+    -------
+    float
+        T_w*omega_w [W].
+    """
+    return gear_efficiency * motor_power_w
 
 
 @njit(cache=True)
-def efficiency_regenerative(wheel_torque_nm: float, wheel_speed_radps: float,
-                            motor_torque_nm: float, motor_speed_radps: float) -> float:
-    """Transmission efficiency in regeneration, eq 20: ``(T_m*omega_m)/(T_w*omega_w)``."""
-    return (motor_torque_nm * motor_speed_radps) / (wheel_torque_nm * wheel_speed_radps)
+def motor_power_regen_w(wheel_power_w: float, gear_efficiency: float) -> float:
+    """Power reaching the motor in regeneration, eq 20 solved for it.
+
+    Eq 20 defines ``eta_G = (T_m*omega_m)/(T_w*omega_w)`` while the wheels drive the
+    motor, so ``P_m = eta_G*P_w``: 55 kW at the wheels are about 53 kW at the motor
+    (section 2.2.2).
+
+    Parameters
+    ----------
+    wheel_power_w : float
+        Braking power the wheels give to the gearbox, T_w*omega_w [W].
+    gear_efficiency : float
+        eta_G [-].
+
+    Returns
+    -------
+    float
+        T_m*omega_m [W].
+    """
+    return gear_efficiency * wheel_power_w

@@ -73,17 +73,11 @@ KWH_PER_GALLON_EQUIVALENT = 33.705
 TWO_CYCLE_FACTOR = 0.7
 #: City share of the combined figures (40 CFR 600.210-12).
 CITY_SHARE = 0.55
-M_PER_MI = 1609.344
 
 
 def mpge(kwh_per_mi: float) -> float:
     """Miles per gallon equivalent: ``33.705 / (kW h/mi)`` [mi/gal] (40 CFR 600.002)."""
     return KWH_PER_GALLON_EQUIVALENT / kwh_per_mi
-
-
-def kwh_per_mi(wh_per_km: float) -> float:
-    """Consumption [kW h/mi] from [W h/km]: ``x * 1.609344 / 1000``."""
-    return wh_per_km * M_PER_MI / 1e6
 
 
 def adjusted_consumption(raw: float, factor: float = TWO_CYCLE_FACTOR) -> float:

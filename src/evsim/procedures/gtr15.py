@@ -20,6 +20,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..units import J_PER_WH
+
 
 def k_factors(first_cycle_wh: float, ube_wh: float, n_complete: int) -> np.ndarray:
     """Weighting factors ``K_1 = dE_1/UBE``, ``K_j = (1 - K_1)/(k - 1)`` [-].
@@ -71,7 +73,7 @@ def per_cycle_split(power_w: np.ndarray, speed_mps: np.ndarray, dt_s: float,
     total_wh, total_km : float
         The whole run, the incomplete last cycle included.
     """
-    e = power_w[:-1] * dt_s / 3600.0
+    e = power_w[:-1] * dt_s / J_PER_WH
     d = 0.5 * (speed_mps[:-1] + speed_mps[1:]) * dt_s / 1000.0
     k = e.size // steps_per_cycle
     n = k * steps_per_cycle

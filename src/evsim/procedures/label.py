@@ -2,7 +2,7 @@
 
 Each procedure drives its cycles on the dynamometer (the road load as set, climate
 control off, no Table 3 device) from a full charge (``battery.soc_full``) to
-depletion (:func:`evsim.depletion.range_to_depletion`), at its test mass
+depletion (:func:`evsim.studies.depletion.range_to_depletion`), at its test mass
 (``body.test_mass_kg``) and test-cell temperature. Energy "from the wall" is the
 battery's discharge energy over the charger's efficiency at that temperature
 (``charger.efficiency_by_ambient_c``): the AC energy to recharge what was used.
@@ -35,9 +35,11 @@ from __future__ import annotations
 
 from typing import Any
 
-from ..depletion import RangeResult, range_to_depletion
 from ..errors import EvsimInputError
-from ..vehicle import Vehicle, load_vehicle
+from ..studies.depletion import RangeResult, range_to_depletion
+from ..units import M_PER_MI, kwh_per_mi
+from ..vehicle.loading import load_vehicle
+from ..vehicle.schema import Vehicle
 from . import epa, gtr15
 from .paper import EPA_CYCLES, at_test_mass, epa_test
 
@@ -76,11 +78,11 @@ def epa_two_cycle(vehicle: Vehicle, dt_s: float = 0.1) -> dict[str, Any]:
     """The EPA label by the 2-cycle method (module docstring)."""
     city = _deplete(vehicle, "epa", "udds", EPA_AMBIENT_C, dt_s)
     hwy = _deplete(vehicle, "epa", "hwfet", EPA_AMBIENT_C, dt_s)
-    raw_c = epa.kwh_per_mi(_wall_wh_per_km(city))
-    raw_h = epa.kwh_per_mi(_wall_wh_per_km(hwy))
+    raw_c = kwh_per_mi(_wall_wh_per_km(city))
+    raw_h = kwh_per_mi(_wall_wh_per_km(hwy))
     adj_c, adj_h = epa.adjusted_consumption(raw_c), epa.adjusted_consumption(raw_h)
     comb = epa.combined(adj_c, adj_h)
-    mi = 1000.0 / epa.M_PER_MI
+    mi = 1000.0 / M_PER_MI
     rng_c = epa.adjusted_range(city.distance_km * mi)
     rng_h = epa.adjusted_range(hwy.distance_km * mi)
     return {
@@ -118,7 +120,7 @@ def epa_five_cycle_paper(vehicle: Vehicle, dt_s: float = 0.1) -> dict[str, Any]:
         "city_wh_per_km": f["city_fc"],
         "highway_wh_per_km": f["highway_fc"],
         "combined_wh_per_km": f["combined_fc"],
-        "combined_mpge": epa.mpge(epa.kwh_per_mi(f["combined_fc"])),
+        "combined_mpge": epa.mpge(kwh_per_mi(f["combined_fc"])),
     }
 
 

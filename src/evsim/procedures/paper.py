@@ -18,8 +18,9 @@ from __future__ import annotations
 
 from ..cycles import load_cycle
 from ..physics.energy import consumption_wh_per_km
-from ..simulate import simulate
-from ..vehicle import Vehicle, load_vehicle
+from ..simulation import simulate
+from ..vehicle.loading import load_vehicle
+from ..vehicle.schema import Vehicle
 from .epa import five_cycle
 
 EPA_CYCLES = ("ftp75", "sc03", "us06", "hwfet")

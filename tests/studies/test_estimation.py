@@ -1,4 +1,4 @@
-"""Online remaining-energy estimation (``evsim.estimation``, ``evsim estimate``).
+"""Online remaining-energy estimation (``evsim.studies.estimation``, ``evsim estimate``).
 
 Expected numbers are hand arithmetic written out beside them, never from running evsim.
 The synthetic trip's "measured" battery power is produced by the model itself (that is
@@ -21,7 +21,9 @@ from hypothesis import strategies as st
 from evsim import cli
 from evsim.cycles import Cycle
 from evsim.errors import EvsimInputError
-from evsim.estimation import (
+from evsim.io import read_trip
+from evsim.simulation import simulate
+from evsim.studies.estimation import (
     CORRECTION_BOUNDS,
     ESTIMATORS,
     OnlineEstimate,
@@ -32,13 +34,11 @@ from evsim.estimation import (
     replay,
     trailing_mean,
 )
-from evsim.io import read_trip
-from evsim.simulate import simulate
-from evsim.validation import SimOptions
+from evsim.studies.validation import SimOptions
 from evsim.vehicle import load_vehicle
 
 BEV = "bmw-i3-2014-bev"
-TRIP_A04 = Path(__file__).resolve().parents[1] / "data" / "measured" / "tum_bmw_i3_trips" \
+TRIP_A04 = Path(__file__).resolve().parents[2] / "data" / "measured" / "tum_bmw_i3_trips" \
     / "TripA04.csv.gz"
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 BIN_LABELS = ["0-10", "10-20", "20-30", "30-40", "40-50", "50-60", "60-70", "70-80",

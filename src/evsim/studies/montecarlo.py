@@ -1,6 +1,6 @@
 """Range with uncertainty: Monte Carlo over the inputs a range estimate cannot know.
 
-A point estimate drives the cycle or trip to depletion (:mod:`evsim.depletion`) with
+A point estimate drives the cycle or trip to depletion (:mod:`evsim.studies.depletion`) with
 every uncertain input at its nominal value. Each sample draws a perturbation of six
 inputs from the distributions of an :class:`UncertaintySpec` (shipped defaults in
 ``data/uncertainty/range-default.yaml``, each with its reasoning) and drives to
@@ -41,12 +41,15 @@ import numpy as np
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from . import kernel
-from .cycles import Cycle
+from ..core import loop
+from ..cycles import Cycle
+from ..errors import EvsimInputError
+from ..physics.energy import battery_energy_wh
+from ..simulation import AMBIENT_RANGE_C, AuxSpec, Prepared, build_inputs
+from ..units import J_PER_WH, M_PER_MI
+from ..vehicle.loading import load_vehicle
+from ..vehicle.schema import Vehicle
 from .depletion import MAX_REPEATS, depletion_stop, prepare_depletion, range_to_depletion
-from .errors import EvsimInputError
-from .simulate import AMBIENT_RANGE_C, AuxSpec, Prepared, build_inputs
-from .vehicle import P_MASS, Vehicle, load_vehicle
 
 #: Uncertain inputs: name -> how the draw applies, added to the nominal input or as a
 #: factor on it.
@@ -239,10 +242,10 @@ class Scenario:
     repeats: int
     base: Prepared
 
-    def run(self, x: Mapping[str, float], out: np.ndarray, acc: np.ndarray
+    def run(self, x: Mapping[str, float], out: np.ndarray, totals: np.ndarray
             ) -> tuple[float, float, int, str]:
-        """Drive to depletion with perturbation ``x``; returns range [km], terminal
-        energy [W h], steps and the stop reason."""
+        """Drive to depletion with perturbation ``x`` (totals only: ``out`` is one row);
+        returns range [km], terminal energy [W h], steps and the stop reason."""
         c = self.one
         v = style_speed_mps(c.time_s, c.speed_mps, x["speed_scale"], x["aggressiveness"])
         amb_trace = None if c.ambient_c is None else c.ambient_c + x["ambient_c"]
@@ -253,17 +256,16 @@ class Scenario:
         cv = self.base.compiled
         _, inputs, _, _ = build_inputs(self.vehicle, cv, c2, self.dt_s, aux, amb,
                                        self.cabin_setpoint_c)
-        inputs[:, kernel.I_ROLL] *= x["rolling_scale"]
-        params = cv.params.copy()
-        params[P_MASS] += x["payload_kg"]
-        n = inputs.shape[0]
-        if out.shape[0] < n:
-            out = np.empty((n, kernel.N_CHANNELS))
-        used, reason = self.base.run_kernel(out[:n], acc, inputs=inputs, params=params,
-                                            stop=depletion_stop(self.soc_min))
-        energy_wh = kernel.run_battery_energy_wh(out, used, self.dt_s)
-        return (float(acc[kernel.A_DIST] / 1000.0), energy_wh, used,
-                kernel.STOP_REASONS[reason])
+        inputs["rolling_factor"] *= x["rolling_scale"]
+        # the payload is a vehicle variant like any other: a validated override
+        heavier = self.vehicle.with_overrides(
+            {"body.mass_kg": self.vehicle.body.mass_kg + x["payload_kg"]})
+        used, reason = self.base.run(out, totals, inputs=inputs,
+                                     params=heavier.compile().params,
+                                     stop=depletion_stop(self.soc_min))
+        t = totals[0]
+        energy_wh = battery_energy_wh(t["battery_out_j"] / J_PER_WH, t["battery_in_j"] / J_PER_WH)
+        return float(t["distance_m"] / 1000.0), energy_wh, used, reason
 
 
 @dataclass
@@ -275,7 +277,7 @@ class RangeDistribution:
     soc_start: float
     soc_min: float
     dt_s: float
-    #: The point estimate: :attr:`evsim.depletion.RangeResult.summary`.
+    #: The point estimate: :attr:`evsim.studies.depletion.RangeResult.summary`.
     point: dict[str, Any]
     samples: dict[str, np.ndarray]
     range_km: np.ndarray
@@ -297,7 +299,7 @@ class RangeDistribution:
 
     @property
     def summary(self) -> dict[str, Any]:
-        mi = 1000.0 / 1609.344
+        mi = 1000.0 / M_PER_MI
         p10, p50, p90 = (self.percentile(q) for q in (10, 50, 90))
         cons = np.divide(self.energy_wh, self.range_km, out=np.full_like(self.energy_wh, np.nan),
                          where=self.range_km > 0)
@@ -407,7 +409,7 @@ def range_uncertainty(
     Parameters
     ----------
     vehicle, cycle
-        As for :func:`evsim.depletion.range_to_depletion` (the cycle is driven on the
+        As for :func:`evsim.studies.depletion.range_to_depletion` (the cycle is driven on the
         road).
     samples : int, default 1000
         Monte Carlo samples (0: the point estimate alone).
@@ -450,15 +452,15 @@ def range_uncertainty(
     n_workers = max(1, min(workers or os.cpu_count() or 1, max(samples, 1)))
 
     def _chunk(idx: range) -> list[tuple[float, float, int, str]]:
-        out, acc = kernel.allocate(prep.time_s.size)
+        out, totals = loop.allocate(prep.time_s.size, "summary")
         res = []
         for i in idx:
-            r = sc.run(rows[i], out, acc)
+            r = sc.run(rows[i], out, totals)
             wide = sc
             while r[3] == "end_of_schedule" and wide.repeats < MAX_REPEATS:
                 # a long one: more repeats
                 wide = dataclasses.replace(wide, repeats=min(2 * wide.repeats, MAX_REPEATS))
-                r = wide.run(rows[i], np.empty((0, kernel.N_CHANNELS)), acc)
+                r = wide.run(rows[i], out, totals)
             res.append(r)
         return res
 

@@ -9,6 +9,7 @@ import pytest
 
 from evsim.procedures import epa
 from evsim.procedures.label import label
+from evsim.units import kwh_per_mi
 
 BEV = "bmw-i3-2014-bev"
 
@@ -69,7 +70,7 @@ def test_the_paper_5_cycle_sits_beside_the_2_cycle(bev_label):
     f = bev_label["epa_5cycle_paper"]
     assert "eq 30-34" in f["method"] and "2-cycle" in bev_label["epa"]["method"]
     assert f["combined_mpge"] == pytest.approx(
-        epa.mpge(epa.kwh_per_mi(f["combined_wh_per_km"])), rel=1e-12)
+        epa.mpge(kwh_per_mi(f["combined_wh_per_km"])), rel=1e-12)
     assert set(f["cycle_wh_per_km"]) == {"ftp75", "us06", "sc03", "hwfet"}
 
 

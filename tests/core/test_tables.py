@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
+from evsim.core.tables import check_grid, find_interval, interp1, interp1_col, interp2
 from evsim.errors import EvsimInputError
-from evsim.tables import check_grid, find_interval, interp1, interp1_col, interp2
 
 GRID = np.array([0.0, 1.0, 2.0, 4.0])
 VALUES = np.array([10.0, 20.0, 40.0, 0.0])

@@ -1,4 +1,5 @@
-"""Range to depletion (evsim.depletion), repeated schedules and the stored-energy integral."""
+"""Range to depletion (evsim.studies.depletion), repeated schedules and the stored-energy
+integral."""
 
 from __future__ import annotations
 
@@ -9,9 +10,9 @@ from hypothesis import strategies as st
 
 from evsim import load_vehicle
 from evsim.cycles import Cycle, load_cycle
-from evsim.depletion import range_to_depletion, repeats_needed
 from evsim.errors import EvsimInputError
 from evsim.physics.battery import stored_energy_wh
+from evsim.studies.depletion import range_to_depletion, repeats_needed
 
 REX = "bmw-i3-2014-rex"
 BEV = "bmw-i3-2014-bev"

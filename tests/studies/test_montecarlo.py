@@ -1,4 +1,4 @@
-"""Range with uncertainty (evsim.montecarlo) and ``evsim range``."""
+"""Range with uncertainty (evsim.studies.montecarlo) and ``evsim range``."""
 
 from __future__ import annotations
 
@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from evsim.cycles import load_cycle
-from evsim.depletion import range_to_depletion
 from evsim.errors import EvsimInputError
-from evsim.montecarlo import (
+from evsim.studies.depletion import range_to_depletion
+from evsim.studies.montecarlo import (
     INPUTS,
     Distribution,
     load_uncertainty,

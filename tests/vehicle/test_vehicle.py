@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import evsim
-from evsim import vehicle as vm
+from evsim.core.layouts import PARAMS
 from evsim.errors import EvsimInputError
 from evsim.vehicle import Vehicle, load_vehicle
 
@@ -151,7 +151,7 @@ def test_extends_a_preset_from_a_user_file(write_vehicle):
     assert v.body.drag_coefficient == 0.30  # from the REx, merged into `body`
     assert v.sources["transmission.gear_ratio"]  # sources inherited too
     cv = v.compile()  # component paths still resolve, although the file is elsewhere
-    assert cv.params[vm.P_MASS] == 1600.0
+    assert cv.params[0]["mass_kg"] == 1600.0
 
 
 def test_extends_a_sibling_file(write_vehicle):
@@ -274,7 +274,7 @@ def test_missing_component_table_names_the_file(write_vehicle, rex_dict):
 def test_user_copy_of_the_preset_equals_the_preset(write_vehicle, rex_dict, rex):
     v = load_vehicle(write_vehicle("copy.yaml", rex_dict))
     assert v.body == rex.body and v.battery.cells_series == rex.battery.cells_series
-    assert np.array_equal(v.compile().params, rex.compile().params)
+    assert v.compile().params.tobytes() == rex.compile().params.tobytes()
 
 
 # --------------------------------------------------------------------------- overrides
@@ -285,7 +285,7 @@ def test_with_overrides_replaces_and_revalidates(rex):
     assert v.body.mass_kg == 1500.0 and v.driver.p_gain == 10.0
     assert rex.body.mass_kg == 1390.0  # the original is untouched
     assert v.origin == rex.origin
-    assert v.compile().params[vm.P_MASS] == 1500.0
+    assert v.compile().params[0]["mass_kg"] == 1500.0
     with pytest.raises(EvsimInputError) as info:
         rex.with_overrides({"body.mass_kg": -5.0})
     assert info.value.field == "body.mass_kg" and "-5.0" in str(info.value)
@@ -330,23 +330,25 @@ def test_coastdown_option(rex):
                             "road_load.coastdown": {"a_lbf": 22.9, "b_lbf_per_mph": 0.346,
                                                     "c_lbf_per_mph2": 0.01626}})
     assert v.road_load.model == "coastdown"
-    p = v.compile().params
-    assert p[vm.P_COAST] == 1.0
+    p = v.compile().params[0]
+    assert p["coastdown"] == 1.0
     # SI by hand: A = 22.9 lbf * 4.448222 N/lbf = 101.864 N; B = 0.346 * 4.448222 / 0.44704
     # = 3.4428 N/(m/s); C = 0.01626 * 4.448222 / 0.44704^2 = 0.36192 N/(m/s)^2.
-    assert p[vm.P_CD_A] == pytest.approx(22.9 * LBF_TO_N, rel=1e-9)
-    assert p[vm.P_CD_B] == pytest.approx(0.346 * LBF_TO_N / MPH_TO_MPS, rel=1e-9)
-    assert p[vm.P_CD_C] == pytest.approx(0.01626 * LBF_TO_N / MPH_TO_MPS**2, rel=1e-9)
-    assert p[vm.P_CD_A] == pytest.approx(101.864, abs=1e-3)
-    assert p[vm.P_CD_C] == pytest.approx(0.36192, abs=1e-5)
+    assert p["coastdown_a_n"] == pytest.approx(22.9 * LBF_TO_N, rel=1e-9)
+    assert p["coastdown_b_n_per_mps"] == pytest.approx(0.346 * LBF_TO_N / MPH_TO_MPS, rel=1e-9)
+    c_si = 0.01626 * LBF_TO_N / MPH_TO_MPS**2
+    assert p["coastdown_c_n_per_mps2"] == pytest.approx(c_si, rel=1e-9)
+    assert p["coastdown_a_n"] == pytest.approx(101.864, abs=1e-3)
+    assert p["coastdown_c_n_per_mps2"] == pytest.approx(0.36192, abs=1e-5)
 
 
 def test_bev_compiles_to_its_coastdown(bev):
-    p = bev.compile().params
-    assert p[vm.P_COAST] == 1.0
-    assert p[vm.P_CD_A] == pytest.approx(22.9 * LBF_TO_N, rel=1e-9)
-    assert p[vm.P_CD_B] == pytest.approx(0.346 * LBF_TO_N / MPH_TO_MPS, rel=1e-9)
-    assert p[vm.P_CD_C] == pytest.approx(0.01626 * LBF_TO_N / MPH_TO_MPS**2, rel=1e-9)
+    p = bev.compile().params[0]
+    assert p["coastdown"] == 1.0
+    assert p["coastdown_a_n"] == pytest.approx(22.9 * LBF_TO_N, rel=1e-9)
+    assert p["coastdown_b_n_per_mps"] == pytest.approx(0.346 * LBF_TO_N / MPH_TO_MPS, rel=1e-9)
+    c_si = 0.01626 * LBF_TO_N / MPH_TO_MPS**2
+    assert p["coastdown_c_n_per_mps2"] == pytest.approx(c_si, rel=1e-9)
 
 
 @pytest.mark.parametrize("key, value", [("a_lbf", -1.0), ("c_lbf_per_mph2", -0.01)])
@@ -362,31 +364,37 @@ def test_coastdown_bounds(bev, key, value):
 @pytest.mark.parametrize("name", [REX_PRESET, BEV_PRESET])
 def test_compiled_arrays_have_the_right_shapes(name):
     cv = load_vehicle(name).compile()
-    assert cv.params.shape == (vm.N_PARAMS,) and cv.params.dtype == np.float64
-    assert np.all(np.isfinite(cv.params))
-    for m in (cv.motor_map, cv.inverter_map):
-        assert m.efficiency.shape == (m.torque_nm.size, m.speed_radps.size)
-        assert m.efficiency.dtype == np.float64 and m.efficiency.flags.c_contiguous
-        assert np.all(np.diff(m.torque_nm) > 0) and np.all(np.diff(m.speed_radps) > 0)
-        assert np.all((m.efficiency > 0.0) & (m.efficiency <= 1.0))
-    assert cv.cell_table.shape == (cv.cell_soc.size, 4)  # ocv, r0, r1, c1
-    assert np.all(np.diff(cv.cell_soc) > 0) and cv.cell_soc[0] >= 0.0
-    assert np.all(cv.cell_table > 0.0)
+    assert cv.params.shape == (1,) and cv.params.dtype == PARAMS
+    p = cv.params[0]
+    assert all(np.isfinite(p[name]) for name in PARAMS.names)
+    tb = cv.tables
+    for t, w, eff in ((tb.motor_torque_nm, tb.motor_speed_radps, tb.motor_efficiency),
+                      (tb.inverter_torque_nm, tb.inverter_speed_radps, tb.inverter_efficiency)):
+        assert eff.shape == (t.size, w.size)
+        assert eff.dtype == np.float64 and eff.flags.c_contiguous
+        assert np.all(np.diff(t) > 0) and np.all(np.diff(w) > 0)
+        assert np.all((eff > 0.0) & (eff <= 1.0))
+    # the i3 maps share their grids, and the loop knows it
+    assert bool(p["maps_share_grid"])
+    for col in (tb.cell_ocv_v, tb.cell_r0_ohm, tb.cell_r1_ohm, tb.cell_c1_f):
+        assert col.shape == tb.cell_soc.shape and np.all(col > 0.0)
+        assert col.flags.c_contiguous
+    assert np.all(np.diff(tb.cell_soc) > 0) and tb.cell_soc[0] >= 0.0
 
 
 def test_compiled_parameters_by_hand(rex):
-    p = rex.compile().params
-    assert p[vm.P_MASS] == 1390.0
-    assert p[vm.P_COAST] == 0.0
-    assert p[vm.P_DELTA] == 1.15
+    p = rex.compile().params[0]
+    assert p["mass_kg"] == 1390.0
+    assert p["coastdown"] == 0.0
+    assert p["rotating_inertia_factor"] == 1.15
     # 11 400 rpm * pi/30 = 1193.8 rad/s.
-    assert p[vm.P_WMAX] == pytest.approx(11_400 * math.pi / 30.0, rel=1e-12)
+    assert p["max_speed_radps"] == pytest.approx(11_400 * math.pi / 30.0, rel=1e-12)
     # 55 kW at the wheels through eta_G = 0.97 (section 2.2.2): 53.35 kW at the motor.
-    assert p[vm.P_REGEN_PMAX_MOTOR] == pytest.approx(53_350.0, rel=1e-12)
+    assert p["regen_max_power_motor_w"] == pytest.approx(53_350.0, rel=1e-12)
     # 0.7 g with g = 9.81 m/s^2: 6.867 m/s^2.
-    assert p[vm.P_REGEN_DECEL] == pytest.approx(6.867, rel=1e-12)
-    assert (p[vm.P_NS], p[vm.P_NP], p[vm.P_CAP]) == (96.0, 1.0, 60.0)
-    assert (p[vm.P_KP], p[vm.P_KI]) == (60.0, 2.0)
+    assert p["regen_max_deceleration_mps2"] == pytest.approx(6.867, rel=1e-12)
+    assert (p["cells_series"], p["cells_parallel"], p["cell_capacity_ah"]) == (96.0, 1.0, 60.0)
+    assert (p["p_gain"], p["i_gain"]) == (60.0, 2.0)
 
 
 # --------------------------------------------------------------------------- auxiliaries

@@ -1,27 +1,27 @@
-"""The kernel's stop conditions (evsim.kernel.run's ``stop`` array)."""
+"""The loop's stop conditions (:class:`evsim.simulation.StopConditions`)."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from evsim import kernel
-from evsim.simulate import execute, prepare
+from evsim.core import loop
+from evsim.simulation import StopConditions, execute, prepare
 
 REX = "bmw-i3-2014-rex"
 
 
 def test_without_stops_every_step_is_run():
     prep = prepare(REX, "nedc")
-    out, acc = kernel.allocate(prep.time_s.size)
-    used, reason = prep.run_kernel(out, acc)
+    out, totals = loop.allocate(prep.time_s.size)
+    used, reason = prep.run(out, totals)
     assert used == prep.time_s.size
-    assert kernel.STOP_REASONS[reason] == "end_of_schedule"
+    assert reason == "end_of_schedule"
     assert execute(prep).stop_reason == "end_of_schedule"
 
 
 def test_a_soc_floor_at_the_start_stops_at_once():
     prep = prepare(REX, "nedc", soc_start=0.5)
-    res = execute(prep, stop=kernel.stop_conditions(0.5))
+    res = execute(prep, stop=StopConditions(soc_min=0.5))
     # The first row is the final state: no step was driven.
     assert res.stop_reason == "soc_min"
     assert res.time_s.size == 1 and res.distance_km == 0.0
@@ -32,7 +32,7 @@ def test_the_soc_floor_ends_the_run_on_the_step_that_crosses_it():
     full = execute(prep)
     soc = full.channel("soc")
     floor = 0.5 * (soc[0] + soc[-1])
-    res = execute(prep, stop=kernel.stop_conditions(floor))
+    res = execute(prep, stop=StopConditions(soc_min=floor))
     first_below = int(np.argmax(soc <= floor))
     assert res.stop_reason == "soc_min"
     assert res.time_s.size == first_below + 1

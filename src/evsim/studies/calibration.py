@@ -21,10 +21,11 @@ from typing import Any
 import numpy as np
 import yaml
 
-from .errors import EvsimInputError
-from .io import Trip
+from ..errors import EvsimInputError
+from ..io import Trip
+from ..vehicle.loading import list_presets
+from ..vehicle.schema import Vehicle
 from .validation import Comparison, SimOptions, compare, summarise
-from .vehicle import Vehicle, list_presets
 
 
 @dataclass(frozen=True)

@@ -24,7 +24,7 @@ Estimators
     speed trace, grade and parked intervals, starting from the measured speed and the
     measured state of charge at ``t`` (the model's own SoC from a full-trip run when
     the file has none). What the car cannot know is held at its present value: the
-    extra HV load (the kernel's ``aux_extra_w`` input: measured climate power, the
+    extra HV load (the loop's ``aux_extra_w`` input: measured climate power, the
     blower and any climate model) at its mean over the last :data:`AUX_HOLD_S`
     (300 s, long enough to smooth the on/off cycling of a heater or compressor,
     short enough to follow a change of cabin demand), and the air density, the
@@ -36,7 +36,7 @@ Estimators
         k = (E_meas_so_far + E0) / (E_model_so_far + E0),   clipped to [0.5, 2],
 
     where ``E_model_so_far`` is the battery energy of ONE full-trip simulation (from
-    the start, as :func:`evsim.validation.simulate_trip`) up to ``t``,
+    the start, as :func:`evsim.studies.validation.simulate_trip`) up to ``t``,
     ``E_meas_so_far`` the measured battery energy up to ``t``, and ``E0`` a prior
     weight: the model's energy for :data:`PRIOR_KM` (2 km) of the route at its
     whole-route Wh/km, so that k starts at 1 and moves to the measured ratio once a
@@ -67,16 +67,18 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from . import kernel
-from .errors import EvsimInputError
-from .io import Trip
+from ..core import loop
+from ..errors import EvsimInputError
+from ..io import Trip
+from ..physics.energy import battery_energy_wh
+from ..units import J_PER_WH, WH_PER_J
+from ..vehicle.schema import Vehicle
 from .validation import SimOptions, prepare_trip
-from .vehicle import Vehicle
 
 if TYPE_CHECKING:
     import pandas as pd
 
-    from .simulate import Prepared
+    from ..simulation import Prepared
 
 #: Distance over which the ``history`` estimator averages the consumption [km].
 HISTORY_WINDOW_KM = 20.0
@@ -97,12 +99,11 @@ HEADLINE_RANGE = (0.1, 0.9)
 BIN_EDGES = np.round(np.linspace(0.0, 1.0, 11), 10)
 #: The estimators, in the order they are reported.
 ESTIMATORS = ("history", "model", "corrected")
-#: Worker threads for the ``model`` runs (the kernel releases the GIL).
+#: Worker threads for the ``model`` runs (the loop releases the GIL).
 DEFAULT_WORKERS = 2
 
-WH_PER_J = 1.0 / 3600.0
-_PBAT = kernel.CHANNELS.index("battery_power_w")
-_HELD_AT_T = (kernel.I_RHO, kernel.I_ROLL, kernel.I_RFAC)
+#: Inputs held at their value at the moment over the rest of the route.
+_HELD_AT_T = ("air_density_kgpm3", "rolling_factor", "resistance_factor")
 
 
 # ------------------------------------------------------------------------ building blocks
@@ -252,7 +253,7 @@ def model_remaining_wh(prep: Prepared, steps: np.ndarray, soc: np.ndarray,
     Parameters
     ----------
     prep : Prepared
-        The full trip, prepared (:func:`evsim.validation.prepare_trip`).
+        The full trip, prepared (:func:`evsim.studies.validation.prepare_trip`).
     steps : numpy.ndarray
         Step index of each moment.
     soc : numpy.ndarray
@@ -273,19 +274,18 @@ def model_remaining_wh(prep: Prepared, steps: np.ndarray, soc: np.ndarray,
     result = np.empty(steps.size)
 
     def work(indices: range) -> None:
-        out, acc = kernel.allocate(n)
-        scratch = kernel.allocate_inputs(n)
+        out, totals = loop.allocate(n, "summary")
+        scratch = np.empty_like(prep.inputs)
         for i in indices:
             k = int(steps[i])
             m = n - k
             rows = scratch[:m]
             rows[:] = prep.inputs[k:]
-            rows[:, kernel.I_AUX] = aux_w[i]
-            for col in _HELD_AT_T:
-                rows[:, col] = prep.inputs[k, col]
-            used, _ = prep.run_kernel(out[:m], acc, inputs=rows,
-                                      soc_start=float(np.clip(soc[i], 0.0, 1.0)))
-            result[i] = kernel.run_battery_energy_wh(out, used, prep.dt_s)
+            rows["aux_extra_w"] = aux_w[i]
+            for name in _HELD_AT_T:
+                rows[name] = prep.inputs[k][name]
+            prep.run(out, totals, inputs=rows, soc_start=float(np.clip(soc[i], 0.0, 1.0)))
+            result[i] = run_energy_wh(totals)
 
     workers = max(1, min(int(workers), steps.size))
     if workers == 1:
@@ -499,13 +499,19 @@ class OnlineEstimate:
 def _full_run(prep: Prepared, steps: np.ndarray) -> tuple[np.ndarray, float, np.ndarray]:
     """One simulation of the whole trip: its battery energy up to each moment [Wh], its
     whole-route consumption [Wh/km] and its SoC at each moment [-]."""
-    out, acc = kernel.allocate(prep.inputs.shape[0])
-    used, _ = prep.run_kernel(out, acc)
+    out, totals = loop.allocate(prep.inputs.shape[0])
+    used, _ = prep.run(out, totals)
     at = np.minimum(steps, used - 1)
-    so_far_wh = np.concatenate([[0.0], np.cumsum(out[:used - 1, _PBAT])])[at]
-    km = acc[kernel.A_DIST] / 1000.0
-    rate = kernel.run_battery_energy_wh(out, used, prep.dt_s) / km if km > 0.0 else 0.0
-    return so_far_wh * prep.dt_s * WH_PER_J, rate, out[at, kernel.C_SOC].copy()
+    so_far_wh = np.concatenate([[0.0], np.cumsum(out["battery_power_w"][:used - 1])])[at]
+    km = totals[0]["distance_m"] / 1000.0
+    rate = run_energy_wh(totals) / km if km > 0.0 else 0.0
+    return so_far_wh * prep.dt_s * WH_PER_J, rate, out["soc"][at].copy()
+
+
+def run_energy_wh(totals: np.ndarray) -> float:
+    """Net battery energy of a run (eq 2) from its totals [Wh]."""
+    t = totals[0]
+    return battery_energy_wh(t["battery_out_j"] / J_PER_WH, t["battery_in_j"] / J_PER_WH)
 
 
 def _choices(dt_s: float, nominal_wh_per_km: float, prior_wh: float,
@@ -549,7 +555,7 @@ def replay(vehicle: Vehicle, trip: Trip, opts: SimOptions | None = None,
     ----------
     vehicle : Vehicle
         The vehicle (any payload the trip states is added, as in
-        :func:`evsim.validation.simulate_trip`).
+        :func:`evsim.studies.validation.simulate_trip`).
     trip : Trip
         A measured trip with battery power (and, ideally, SoC).
     opts : SimOptions, optional
@@ -591,7 +597,7 @@ def replay(vehicle: Vehicle, trip: Trip, opts: SimOptions | None = None,
     history_wh = history_estimate_wh(route_km, route_wh, driven_km, used_wh,
                                      total_km - driven_km, rate_wh_per_km)
     soc = model_soc if trip.soc is None else np.interp(t, trip.time_s, trip.soc)
-    aux_w = trailing_mean(prep.inputs[:, kernel.I_AUX], steps,
+    aux_w = trailing_mean(prep.inputs["aux_extra_w"], steps,
                           max(1, round(AUX_HOLD_S / prep.dt_s)))
     model_wh = model_remaining_wh(prep, steps, soc, aux_w, workers)
     prior_wh = max(PRIOR_KM * rate_wh_per_km, 0.0)

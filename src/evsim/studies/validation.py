@@ -20,11 +20,12 @@ from typing import Any
 
 import numpy as np
 
-from .errors import EvsimInputError
-from .io import Trip, read_trip
-from .results import Result
-from .simulate import Prepared, execute, prepare
-from .vehicle import Vehicle
+from ..errors import EvsimInputError
+from ..io import Trip, read_trip
+from ..results import Result
+from ..simulation import Prepared, execute, prepare
+from ..units import J_PER_WH, MPS_TO_KMH
+from ..vehicle.schema import Vehicle
 
 
 @dataclass
@@ -103,7 +104,7 @@ class Comparison:
             "mass_kg": r.vehicle.body.mass_kg,
             "extra_payload_kg": t.meta.get("extra_payload_kg"),
             "measured_aux_energy_wh": (None if t.aux_power_w is None else
-                                       float(np.trapezoid(t.aux_power_w, t.time_s) / 3600.0)),
+                                       float(np.trapezoid(t.aux_power_w, t.time_s) / J_PER_WH)),
             "hvac_energy_wh": r.hvac_energy_wh,
             "wall_energy_wh": r.wall_energy_wh,
             "max_speed_error_kmh": float(np.max(np.abs(r.speed_error_kmh))),
@@ -118,8 +119,9 @@ class Comparison:
 
         t, r = self.trip, self.result
         fig, ax = plt.subplots(3, 1, figsize=(11, 8), sharex=True)
-        ax[0].plot(t.time_s, t.speed_mps * 3.6, lw=0.9, label="measured")
-        ax[0].plot(r.time_s, r.channel("speed_mps") * 3.6, lw=0.9, ls="--", label="simulated")
+        ax[0].plot(t.time_s, t.speed_mps * MPS_TO_KMH, lw=0.9, label="measured")
+        ax[0].plot(r.time_s, r.channel("speed_mps") * MPS_TO_KMH, lw=0.9, ls="--",
+                   label="simulated")
         ax[0].set_ylabel("speed [km/h]")
         ax[0].legend(loc="upper right")
         if t.battery_power_w is not None:
@@ -165,7 +167,7 @@ def trip_vehicle(vehicle: Vehicle, trip: Trip) -> Vehicle:
 
 
 def prepare_trip(vehicle: Vehicle, trip: Trip, opts: SimOptions) -> Prepared:
-    """The run of :func:`simulate_trip`, prepared (:func:`evsim.simulate.prepare`) but
+    """The run of :func:`simulate_trip`, prepared (:func:`evsim.simulation.prepare`) but
     not executed."""
     soc0 = None
     if trip.soc is not None:

@@ -12,7 +12,6 @@ from evsim.procedures.epa import (
     adjusted_consumption,
     adjusted_range,
     combined,
-    kwh_per_mi,
     mpge,
 )
 
@@ -22,11 +21,6 @@ def test_mpge_of_the_i3_label():
     # unrounded consumption, 33.705/124 = 0.2718 kWh/mi, which rounds to 27.
     assert mpge(0.27) == pytest.approx(124.833, abs=1e-3)
     assert mpge(KWH_PER_GALLON_EQUIVALENT / 124.0) == pytest.approx(124.0, rel=1e-12)
-
-
-def test_unit_conversion():
-    # 100 Wh/km x 1.609344 km/mi = 160.9344 Wh/mi = 0.1609344 kWh/mi, exact.
-    assert kwh_per_mi(100.0) == pytest.approx(0.1609344, rel=1e-15)
 
 
 def test_the_0p7_adjustment_of_consumption_and_range():

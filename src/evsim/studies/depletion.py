@@ -29,15 +29,14 @@ from dataclasses import dataclass
 from functools import cached_property
 from typing import Any
 
-import numpy as np
-
-from . import kernel
-from .cycles import Cycle, load_cycle
-from .errors import EvsimInputError
-from .physics.battery import stored_energy_wh
-from .results import J_PER_WH, Result
-from .simulate import AuxSpec, Prepared, execute, prepare
-from .vehicle import Vehicle, load_vehicle
+from ..cycles import Cycle, load_cycle
+from ..errors import EvsimInputError
+from ..physics.battery import stored_energy_wh
+from ..results import Result
+from ..simulation import AuxSpec, Prepared, StopConditions, execute, prepare
+from ..units import M_PER_MI
+from ..vehicle.loading import load_vehicle
+from ..vehicle.schema import Vehicle
 
 #: Speed tolerance below the trace [km/h]: the +-2 km/h band of UN R101 / GTR 15 and
 #: 40 CFR 86.115.
@@ -48,12 +47,11 @@ TRACE_TOLERANCE_KMH = 2.0
 TRACE_TIME_S = 4.0
 #: Most repeats of a schedule in one run.
 MAX_REPEATS = 400
-M_PER_MI = 1609.344
 
 
-def depletion_stop(soc_min: float) -> np.ndarray:
-    """The kernel's stop conditions for a run to depletion."""
-    return kernel.stop_conditions(soc_min, TRACE_TOLERANCE_KMH / 3.6, TRACE_TIME_S)
+def depletion_stop(soc_min: float) -> StopConditions:
+    """The stop conditions of a run to depletion."""
+    return StopConditions(soc_min, TRACE_TOLERANCE_KMH, TRACE_TIME_S)
 
 
 @dataclass
@@ -89,11 +87,11 @@ class RangeResult:
 
     @property
     def soc_start(self) -> float:
-        return float(self.result.channel("soc")[0])
+        return self.result.soc_start
 
     @property
     def soc_end(self) -> float:
-        return float(self.result.channel("soc")[-1])
+        return self.result.soc_end
 
     @property
     def usable_energy_wh(self) -> float:
@@ -103,7 +101,7 @@ class RangeResult:
     @property
     def used_energy_wh(self) -> float:
         """Chemical energy drawn over the run (terminal energy plus internal losses) [W h]."""
-        return float(self.result.acc[kernel.A_CHEM] / J_PER_WH)
+        return self.result.chemical_energy_wh
 
     @property
     def remaining_energy_wh(self) -> float:
@@ -159,7 +157,7 @@ def pack_energy_wh(vehicle: Vehicle, soc_low: float, soc_high: float) -> float:
     (:func:`evsim.physics.battery.stored_energy_wh` on its cell table)."""
     cv = vehicle.compile()
     b = vehicle.battery
-    return stored_energy_wh(cv.cell_soc, cv.cell_table[:, 0], soc_low, soc_high,
+    return stored_energy_wh(cv.tables.cell_soc, cv.tables.cell_ocv_v, soc_low, soc_high,
                             b.cell_capacity_ah, b.cells_series * b.cells_parallel)
 
 

@@ -19,7 +19,7 @@ import pytest
 
 import evsim
 
-MEASURED = Path(__file__).resolve().parents[1] / "data" / "measured"
+MEASURED = Path(__file__).resolve().parents[2] / "data" / "measured"
 TUM = MEASURED / "tum_bmw_i3_trips"
 D3 = MEASURED / "anl_d3_bmw_i3_2014"
 TRIP_A01 = TUM / "TripA01.csv.gz"

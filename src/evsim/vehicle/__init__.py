@@ -1,0 +1,98 @@
+"""Vehicle parameter sets: schema, loading, component tables, compilation.
+
+A vehicle is a YAML file (see ``data/vehicles/``), validated into a typed
+:class:`Vehicle` with physical bounds on every value and compiled by
+:meth:`Vehicle.compile` into the arrays that the compiled loop reads. Component
+tables (efficiency maps, cell parameters) are CSV files named in the vehicle file,
+relative to it.
+
+==============  ================================================================
+module          what it holds
+==============  ================================================================
+``schema``      the pydantic sections and :class:`Vehicle`; overrides by dotted path
+``loading``     the presets, :func:`load_vehicle` (files, ``extends:``, overrides)
+``components``  the readers of the component tables
+``compile``     :class:`CompiledVehicle`: the vehicle as the loop reads it
+==============  ================================================================
+
+The names below are loaded on first use, so that ``compile`` and ``components``
+(which the core reads) come without pydantic and YAML.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from .compile import CompiledVehicle
+    from .components import (
+        EfficiencyMap,
+        read_cell_table,
+        read_efficiency_map,
+        read_no_load_loss,
+        read_resistance_temperature,
+    )
+    from .loading import list_presets, load_vehicle
+    from .schema import (
+        Auxiliaries,
+        Battery,
+        Body,
+        Charger,
+        Coastdown,
+        Driver,
+        Environment,
+        Hvac,
+        Motor,
+        Regen,
+        RoadLoad,
+        Transmission,
+        Vehicle,
+    )
+
+_WHERE = {
+    **dict.fromkeys(("Auxiliaries", "Battery", "Body", "Charger", "Coastdown", "Driver",
+                     "Environment", "Hvac", "Motor", "Regen", "RoadLoad", "Transmission",
+                     "Vehicle"), "schema"),
+    **dict.fromkeys(("list_presets", "load_vehicle"), "loading"),
+    **dict.fromkeys(("EfficiencyMap", "read_cell_table", "read_efficiency_map",
+                     "read_no_load_loss", "read_resistance_temperature"), "components"),
+    "CompiledVehicle": "compile",
+}
+
+__all__ = [
+    "Auxiliaries",
+    "Battery",
+    "Body",
+    "Charger",
+    "Coastdown",
+    "CompiledVehicle",
+    "Driver",
+    "EfficiencyMap",
+    "Environment",
+    "Hvac",
+    "Motor",
+    "Regen",
+    "RoadLoad",
+    "Transmission",
+    "Vehicle",
+    "list_presets",
+    "load_vehicle",
+    "read_cell_table",
+    "read_efficiency_map",
+    "read_no_load_loss",
+    "read_resistance_temperature",
+]
+
+
+def __getattr__(name: str) -> Any:
+    module = _WHERE.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_WHERE))

@@ -1,0 +1,104 @@
+"""Loading vehicles: the shipped presets, vehicle files, ``extends:`` and overrides.
+
+:func:`load_vehicle` takes a preset name or the path of a YAML file. A file may
+``extends:`` another (a preset or a file beside it): its sections are laid over the
+other's (:func:`_deep_merge`). Overrides by dotted path (``evsim run --set``) are
+applied last (:meth:`evsim.vehicle.Vehicle.with_overrides`).
+"""
+
+from __future__ import annotations
+
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from ..errors import EvsimInputError
+from .schema import Vehicle, _validate
+
+
+def _vehicles_dir() -> Path:
+    return Path(str(resources.files("evsim") / "data" / "vehicles"))
+
+
+def list_presets() -> list[str]:
+    """Names of the vehicle presets that ship with evsim."""
+    return sorted(p.stem for p in _vehicles_dir().glob("*.yaml"))
+
+
+def load_vehicle(name_or_path: str | Path, overrides: dict[str, Any] | None = None) -> Vehicle:
+    """Load a vehicle preset by name, or a vehicle YAML file by path.
+
+    Parameters
+    ----------
+    name_or_path : str or path
+        A preset name (``bmw-i3-2014-rex``, ``bmw-i3-2014-bev``; see
+        :func:`list_presets`) or the path of a vehicle file.
+    overrides : dict, optional
+        Dotted-path overrides, as ``evsim run --set``.
+
+    Returns
+    -------
+    Vehicle
+        The validated parameter set.
+
+    Raises
+    ------
+    EvsimInputError
+        Unknown name, unreadable file, or a missing or out-of-range parameter.
+    """
+    if isinstance(name_or_path, Vehicle):
+        v = name_or_path
+        return v.with_overrides(overrides) if overrides else v
+    s = str(name_or_path)
+    preset = _vehicles_dir() / f"{s}.yaml"
+    path = Path(s)
+    if preset.is_file():
+        path, source = preset, s
+    elif path.is_file():
+        source = str(path)
+    else:
+        raise EvsimInputError(
+            f"unknown vehicle: not a preset ({', '.join(list_presets())}) nor a file",
+            source=s, field="vehicle")
+    data = _read_vehicle_file(path, source)
+    if isinstance(data, dict) and "extends" in data:
+        base_ref = str(data.pop("extends"))
+        sibling = path.parent / base_ref
+        base = load_vehicle(sibling if sibling.is_file() else base_ref)
+        data = _deep_merge(_relative_dump(base), data)
+    v = _validate(data, source=source, base_dir=path.resolve().parent)
+    return v.with_overrides(overrides) if overrides else v
+
+
+def _read_vehicle_file(path: Path, source: str) -> Any:
+    try:
+        return yaml.safe_load(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
+        reason = str(exc).splitlines()[0]
+        raise EvsimInputError(f"cannot read vehicle file: {reason}", source=source) from None
+
+
+def _relative_dump(base: Vehicle) -> dict:
+    """A vehicle as a dict, its component paths made absolute (valid from any file)."""
+    d = base.model_dump()
+    d["motor"]["efficiency_map"] = str(base.resolve(base.motor.efficiency_map))
+    d["motor"]["inverter_efficiency_map"] = str(base.resolve(base.motor.inverter_efficiency_map))
+    d["battery"]["cell_table"] = str(base.resolve(base.battery.cell_table))
+    for sec, key in (("motor", "no_load_loss_table"), ("battery", "resistance_temperature_table")):
+        if d[sec].get(key):
+            d[sec][key] = str(base.resolve(d[sec][key]))
+    return d
+
+
+def _deep_merge(base: dict, top: dict) -> dict:
+    """``top`` laid over ``base``; nested mappings merge, other values replace."""
+    out = dict(base)
+    for k, v in top.items():
+        if isinstance(v, dict) and isinstance(out.get(k), dict) and k not in ("case2",
+                                                                              "calibration"):
+            out[k] = _deep_merge(out[k], v)
+        else:
+            out[k] = v
+    return out

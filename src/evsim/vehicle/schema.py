@@ -1,0 +1,351 @@
+"""The vehicle parameter schema: typed, bounded sections, validated by pydantic.
+
+A vehicle file (YAML, see ``data/vehicles/``) is validated into a :class:`Vehicle`,
+one section class per block of the model, with physical bounds on every value.
+:meth:`Vehicle.with_overrides` replaces parameters by their dotted paths and
+validates again; :meth:`Vehicle.compile` hands the vehicle to
+:mod:`evsim.vehicle.compile`. Reading files and presets is :mod:`evsim.vehicle.loading`.
+"""
+
+from __future__ import annotations
+
+import itertools
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated, Any, Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, model_validator
+
+from ..errors import EvsimInputError
+
+if TYPE_CHECKING:
+    from .compile import CompiledVehicle
+
+
+Fraction = Annotated[float, Field(gt=0.0, le=1.0)]
+Positive = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
+NonNegative = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
+
+
+class _Section(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class Body(_Section):
+    """Vehicle body (paper Table 1)."""
+
+    mass_kg: Annotated[float, Field(gt=0.0, le=50_000.0)]
+    test_mass_kg: dict[str, Annotated[float, Field(gt=0.0, le=50_000.0)]] = {}
+    drag_coefficient: Annotated[float, Field(gt=0.0, le=2.0)]
+    frontal_area_m2: Annotated[float, Field(gt=0.0, le=20.0)]
+    rotating_inertia_factor: Annotated[float, Field(ge=1.0, le=2.0)]
+    wheel_radius_m: Annotated[float, Field(gt=0.05, le=2.0)]
+    adhesion_coefficient: Annotated[float, Field(gt=0.0, le=1.5)] = 0.8
+
+
+class Coastdown(_Section):
+    """Coast-down road load ``F = A + B*v + C*v^2`` in US EPA units."""
+
+    a_lbf: NonNegative
+    b_lbf_per_mph: Annotated[float, Field(ge=-5.0, le=10.0)]
+    c_lbf_per_mph2: NonNegative
+    #: The car coasted with its drive connected, so the road load holds the drive's
+    #: no-load loss; the simulator then adds only the loss above it.
+    includes_drive_no_load_loss: bool = True
+    #: Air density the C term was corrected to (SAE J1263 standard conditions).
+    reference_air_density_kgpm3: Annotated[float, Field(gt=0.3, le=2.0)] = 1.167
+
+
+class RoadLoad(_Section):
+    """Road-load model: the paper's (eq 24, 25, 28) or coast-down coefficients."""
+
+    model: Literal["paper", "coastdown"] = "paper"
+    rolling_base_coefficient: Annotated[float, Field(ge=0.0, le=0.1)] = 0.01
+    rolling_speed_scale_mps: Annotated[float, Field(gt=0.0)] = 100.0
+    coastdown: Coastdown | None = None
+    #: Tyre temperature coefficient K_t of ISO 28580 [1/K]; applied on the road when
+    #: an ambient temperature is known (0 = no temperature effect).
+    rolling_temperature_coefficient_per_k: Annotated[float, Field(ge=0.0, le=0.02)] = 0.0
+    #: Temperature the rolling resistance figures hold at [degC].
+    reference_temperature_c: Annotated[float, Field(ge=-40.0, le=60.0)] = 20.0
+
+    @model_validator(mode="after")
+    def _coastdown_given(self) -> RoadLoad:
+        if self.model == "coastdown" and self.coastdown is None:
+            raise ValueError("road_load.model is 'coastdown' but road_load.coastdown is missing")
+        return self
+
+
+class Environment(_Section):
+    """Ambient conditions."""
+
+    air_density_kgpm3: Annotated[float, Field(gt=0.3, le=2.0)] = 1.2
+    gravity_mps2: Annotated[float, Field(gt=9.7, lt=9.9)] = 9.81
+    wind_speed_mps: Annotated[float, Field(ge=-60.0, le=60.0)] = 0.0
+    #: Ambient temperature when a run gives none (HVAC, battery, charger) [degC].
+    ambient_c: Annotated[float, Field(ge=-60.0, le=70.0)] = 20.0
+    #: Altitude for the air density when an ambient temperature is given [m].
+    altitude_m: Annotated[float, Field(ge=-500.0, le=6000.0)] = 0.0
+
+
+class Transmission(_Section):
+    """Single-speed transmission (eq 19-21)."""
+
+    gear_ratio: Annotated[float, Field(gt=0.0, le=50.0)]
+    efficiency: Fraction
+
+
+class Motor(_Section):
+    """Electric machine and inverter (eq 11, Figure 2)."""
+
+    max_torque_nm: Positive
+    max_power_w: Positive
+    max_speed_rpm: Positive
+    efficiency_map: str
+    inverter_efficiency_map: str
+    #: Drive loss at zero torque against speed (``speed_rpm, loss_w``); needed when a
+    #: coast-down road load already holds it.
+    no_load_loss_table: str | None = None
+    #: Multiplier of the drive's map loss (1 = the maps as they are); for calibration.
+    loss_scale: Annotated[float, Field(ge=0.0, le=5.0)] = 1.0
+
+
+class Regen(_Section):
+    """Regenerative braking limits (section 2.2.2, Figure 6)."""
+
+    max_power_at_wheels_w: NonNegative
+    speed_off_kmh: NonNegative = 10.0
+    speed_full_kmh: NonNegative = 20.0
+    max_deceleration_g: Annotated[float, Field(gt=0.0, le=2.0)] = 0.7
+    max_soc: Annotated[float, Field(ge=0.0, le=1.0)] = 0.95
+
+    @model_validator(mode="after")
+    def _speeds_ordered(self) -> Regen:
+        if self.speed_full_kmh <= self.speed_off_kmh:
+            raise ValueError("regen.speed_full_kmh must exceed regen.speed_off_kmh")
+        return self
+
+
+class Driver(_Section):
+    """PI driver gains (eq 6)."""
+
+    p_gain: NonNegative = 60.0
+    i_gain: NonNegative = 2.0
+
+
+class Battery(_Section):
+    """Thevenin battery pack (eq 13-18)."""
+
+    cells_series: Annotated[int, Field(ge=1, le=10_000)]
+    cells_parallel: Annotated[int, Field(ge=1, le=10_000)]
+    cell_capacity_ah: Positive
+    cell_table: str
+    cell_voltage_min_v: Positive
+    cell_voltage_max_v: Positive
+    coulombic_efficiency: Fraction = 0.95
+    soc_start: Annotated[float, Field(ge=0.0, le=1.0)] = 0.9
+    #: Lowest SoC the battery is used down to: a run to depletion ends there [-].
+    soc_min: Annotated[float, Field(ge=0.0, lt=1.0)] = 0.0
+    #: SoC a full charge reaches (the start of the range tests) [-].
+    soc_full: Annotated[float, Field(gt=0.0, le=1.0)] = 1.0
+    #: Cell resistance against temperature (``soc, temperature_c, r_dch_ohm, ...``);
+    #: None keeps the cell table's resistance at every temperature.
+    resistance_temperature_table: str | None = None
+    #: Temperature at which the cell table holds [degC].
+    reference_temperature_c: Annotated[float, Field(ge=-40.0, le=80.0)] = 25.0
+
+    @model_validator(mode="after")
+    def _window(self) -> Battery:
+        if self.cell_voltage_max_v <= self.cell_voltage_min_v:
+            raise ValueError("battery.cell_voltage_max_v must exceed battery.cell_voltage_min_v")
+        if self.soc_full <= self.soc_min:
+            raise ValueError(f"battery.soc_full ({self.soc_full}) must exceed battery.soc_min "
+                             f"({self.soc_min})")
+        return self
+
+
+class Auxiliaries(_Section):
+    """Auxiliary devices (eq 12, Table 3) and the device sets of the test procedures."""
+
+    dcdc_efficiency: Fraction = 0.9
+    lv_battery_efficiency: Fraction = 0.8
+    #: Always-on load drawn from the HV battery (control units, pumps, through
+    #: the DC/DC converter) [W]; the paper's case 1 has none.
+    base_load_w: Annotated[float, Field(ge=0.0, le=20_000.0)] = 0.0
+    devices_w: dict[str, NonNegative] = {}
+    case2: dict[str, list[str]] = {}
+
+    @model_validator(mode="after")
+    def _known_devices(self) -> Auxiliaries:
+        for test, names in self.case2.items():
+            for name in names:
+                if name not in self.devices_w:
+                    raise ValueError(f"auxiliaries.case2.{test} names unknown device '{name}'")
+        return self
+
+
+class Hvac(_Section):
+    """Cabin climate control model (:mod:`evsim.physics.hvac`, eq H1-H3)."""
+
+    #: Cabin set point [degC]; None = climate control off unless a run sets one.
+    setpoint_c: Annotated[float, Field(ge=5.0, le=35.0)] | None = None
+    ua_w_per_k: Annotated[float, Field(gt=0.0, le=1000.0)]
+    heat_capacity_j_per_k: Annotated[float, Field(gt=0.0, le=1e7)]
+    control_time_constant_s: Annotated[float, Field(gt=0.0, le=1e5)] = 300.0
+    solar_w: Annotated[float, Field(ge=0.0, le=5000.0)] = 0.0
+    occupant_w: Annotated[float, Field(ge=0.0, le=2000.0)] = 0.0
+    heater_max_w: Annotated[float, Field(ge=0.0, le=20_000.0)]
+    heater_cop: Annotated[float, Field(gt=0.0, le=6.0)] = 1.0
+    cooler_max_w: Annotated[float, Field(ge=0.0, le=20_000.0)]
+    cooler_cop: Annotated[float, Field(gt=0.0, le=6.0)]
+    blower_w: Annotated[float, Field(ge=0.0, le=2000.0)] = 0.0
+    loop_heat_capacity_j_per_k: Annotated[float, Field(gt=0.0, le=1e6)] = 23_000.0
+    core_ua_w_per_k: Annotated[float, Field(gt=0.0, le=5000.0)] = 100.0
+    loop_max_c: Annotated[float, Field(ge=20.0, le=120.0)] = 85.0
+    loop_time_constant_s: Annotated[float, Field(gt=0.0, le=1e4)] = 60.0
+    #: Cabin temperature at the start [degC]; None = the ambient (a soaked car).
+    cabin_start_c: Annotated[float, Field(ge=-60.0, le=80.0)] | None = None
+
+
+class Charger(_Section):
+    """On-board charger: DC battery energy over AC wall energy against ambient."""
+
+    #: ``[[ambient_c, efficiency], ...]``, ambient strictly increasing.
+    efficiency_by_ambient_c: list[tuple[Annotated[float, Field(ge=-60.0, le=70.0)], Fraction]]
+
+    @model_validator(mode="after")
+    def _sorted(self) -> Charger:
+        temps = [t for t, _ in self.efficiency_by_ambient_c]
+        if not temps:
+            raise ValueError("charger.efficiency_by_ambient_c needs at least one point")
+        if any(b <= a for a, b in itertools.pairwise(temps)):
+            raise ValueError("charger.efficiency_by_ambient_c: ambient must strictly increase")
+        return self
+
+    def efficiency(self, ambient_c: float) -> float:
+        """Battery-to-wall efficiency at an ambient temperature [-]."""
+        from ..physics.charger import charger_efficiency  # physics loads numba: on use
+
+        t = np.array([a for a, _ in self.efficiency_by_ambient_c])
+        e = np.array([b for _, b in self.efficiency_by_ambient_c])
+        return float(charger_efficiency(ambient_c, t, e))
+
+
+class Vehicle(_Section):
+    """A complete, validated vehicle parameter set."""
+
+    name: str
+    description: str = ""
+    reference: str = ""
+    body: Body
+    road_load: RoadLoad = RoadLoad()
+    environment: Environment = Environment()
+    transmission: Transmission
+    motor: Motor
+    regen: Regen
+    driver: Driver = Driver()
+    battery: Battery
+    auxiliaries: Auxiliaries = Auxiliaries()
+    hvac: Hvac | None = None
+    charger: Charger | None = None
+    sources: dict[str, str] = {}
+    #: What ``evsim calibrate`` fitted, on which files, and how well (empty if not calibrated).
+    calibration: dict[str, Any] = {}
+
+    _base_dir: Path = PrivateAttr(default=Path("."))
+    _origin: str = PrivateAttr(default="")
+
+    @property
+    def origin(self) -> str:
+        """The file or preset name this vehicle was loaded from."""
+        return self._origin
+
+    def resolve(self, relpath: str) -> Path:
+        """Resolve a component path given in the vehicle file, relative to that file."""
+        p = Path(relpath)
+        return p if p.is_absolute() else (self._base_dir / p).resolve()
+
+    def aux_devices_power_w(self, names: list[str]) -> float:
+        """Sum of the Table 3 powers of the named devices, P_Ac of eq 12 [W]."""
+        total = 0.0
+        for n in names:
+            if n not in self.auxiliaries.devices_w:
+                known = ", ".join(sorted(self.auxiliaries.devices_w))
+                raise EvsimInputError(f"unknown auxiliary device (known: {known})",
+                                      source=self._origin, field="aux", value=n)
+            total += self.auxiliaries.devices_w[n]
+        return total
+
+    def case2_devices(self, cycle_name: str) -> list[str]:
+        """The auxiliary devices the paper's case 2 switches on for a test (section 3.1)."""
+        sets = self.auxiliaries.case2
+        key = cycle_name if cycle_name in sets else "default"
+        if key not in sets:
+            raise EvsimInputError("no case2 device set for this cycle and no 'default' set",
+                                  source=self._origin, field="auxiliaries.case2",
+                                  value=cycle_name)
+        return list(sets[key])
+
+    def with_overrides(self, overrides: dict[str, Any]) -> Vehicle:
+        """A copy with dotted-path parameters replaced, validated again.
+
+        Parameters
+        ----------
+        overrides : dict
+            ``{"body.mass_kg": 1500, "road_load.model": "coastdown", ...}``.
+            Paths must exist, except new keys under mapping sections
+            (``body.test_mass_kg``, ``auxiliaries.devices_w``, ...).
+        """
+        data = self.model_dump()
+        for path, value in overrides.items():
+            _set_dotted(data, path, value, source=self._origin)
+        return _validate(data, source=self._origin, base_dir=self._base_dir)
+
+    def compile(self) -> CompiledVehicle:
+        """Flat arrays for the kernel (lookup tables loaded and checked)."""
+        from .compile import _compile  # the compiled side (numba) loads when it is needed
+
+        return _compile(self)
+
+
+def _set_dotted(data: dict, path: str, value: Any, *, source: str) -> None:
+    """Set ``data[a][b]... = value`` for the dotted ``path`` "a.b..." of an override."""
+    keys = path.split(".")
+    node: Any = data
+    for i, k in enumerate(keys[:-1]):
+        if not isinstance(node, dict) or k not in node:
+            raise EvsimInputError("no such vehicle parameter", source=source, field=path,
+                                  value=".".join(keys[: i + 1]))
+        if node[k] is None:
+            node[k] = {}
+        node = node[k]
+    last = keys[-1]
+    if not isinstance(node, dict):
+        raise EvsimInputError("no such vehicle parameter", source=source, field=path)
+    mapping_sections = {"test_mass_kg", "devices_w", "case2", "sources", "coastdown"}
+    if last not in node and (len(keys) < 2 or keys[-2] not in mapping_sections):
+        raise EvsimInputError("no such vehicle parameter", source=source, field=path,
+                              value=value)
+    node[last] = value
+
+
+def _validate(data: Any, *, source: str, base_dir: Path) -> Vehicle:
+    """``data`` validated as a :class:`Vehicle` (the first problem as an
+    :class:`~evsim.errors.EvsimInputError`), its component paths relative to ``base_dir``."""
+    if not isinstance(data, dict):
+        raise EvsimInputError("a vehicle file must hold a mapping of sections", source=source)
+    try:
+        v = Vehicle.model_validate(data)
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        field = ".".join(str(x) for x in err["loc"]) or "(top level)"
+        msg = err["msg"]
+        if err["type"] == "extra_forbidden":
+            msg = "unknown parameter"
+        value = err.get("input") if err["type"] != "missing" else None
+        if isinstance(value, dict):
+            value = None
+        raise EvsimInputError(msg, source=source, field=field, value=value) from None
+    v._base_dir = base_dir
+    v._origin = source
+    return v

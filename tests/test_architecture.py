@@ -1,0 +1,198 @@
+"""The package's architecture: no import cycle, a core free of the heavy libraries, and a
+command line that loads only what a command needs.
+
+The import graph is built from the source (``ast``), module by module. An import under
+``if TYPE_CHECKING:`` is left out (it never runs); an import inside a function runs only
+when the function does, so it is left out of the module-level graph; the second cycle
+test takes it in, so that no such import can hide a cycle. Importing ``a.b.c`` runs
+``a/__init__`` and ``a/b/__init__`` first: what a module brings in includes its parent
+packages.
+"""
+
+from __future__ import annotations
+
+import ast
+import subprocess
+import sys
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+import evsim
+
+SRC = Path(evsim.__file__).resolve().parent
+HEAVY = ("pydantic", "yaml", "pandas", "matplotlib")
+"""Libraries the compiled core must not import."""
+
+
+def _module_name(path: Path) -> str:
+    parts = path.relative_to(SRC.parent).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+MODULES = {_module_name(p): p for p in sorted(SRC.rglob("*.py"))}
+
+
+def _parents(module: str) -> list[str]:
+    parts = module.split(".")
+    return [".".join(parts[:i]) for i in range(1, len(parts))]
+
+
+def _is_type_checking(test: ast.expr) -> bool:
+    return ((isinstance(test, ast.Name) and test.id == "TYPE_CHECKING")
+            or (isinstance(test, ast.Attribute) and test.attr == "TYPE_CHECKING"))
+
+
+def _import_nodes(body: list[ast.stmt], functions: bool) -> Iterator[ast.Import | ast.ImportFrom]:
+    """The import statements that run with ``body``: at module level (in classes, ``if``,
+    ``try``, ``with``), and in functions too if ``functions``."""
+    for node in body:
+        if isinstance(node, (ast.Import, ast.ImportFrom)):
+            yield node
+        elif isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            if functions:
+                yield from _import_nodes(node.body, functions)
+        elif isinstance(node, ast.If):
+            if not _is_type_checking(node.test):
+                yield from _import_nodes(node.body, functions)
+            yield from _import_nodes(node.orelse, functions)
+        elif isinstance(node, ast.Try):
+            for block in (node.body, node.orelse, node.finalbody,
+                          *(h.body for h in node.handlers)):
+                yield from _import_nodes(block, functions)
+        elif isinstance(node, (ast.ClassDef, ast.With, ast.For, ast.While)):
+            yield from _import_nodes(node.body, functions)
+
+
+def _imports(module: str, functions: bool = False) -> tuple[set[str], set[str]]:
+    """(evsim modules, other top-level packages) that ``module`` imports."""
+    path = MODULES[module]
+    tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
+    package = module if path.name == "__init__.py" else module.rpartition(".")[0]
+    internal: set[str] = set()
+    external: set[str] = set()
+
+    def add(name: str) -> None:
+        if name == "evsim" or name.startswith("evsim."):
+            # the deepest evsim module the dotted name reaches
+            while name not in MODULES:
+                name = name.rpartition(".")[0]
+            internal.add(name)
+        else:
+            external.add(name.partition(".")[0])
+
+    for node in _import_nodes(tree.body, functions):
+        if isinstance(node, ast.Import):
+            for alias in node.names:
+                add(alias.name)
+            continue
+        if node.level:
+            base = package.split(".")
+            base = base[:len(base) - (node.level - 1)]
+            target = ".".join(base + ([node.module] if node.module else []))
+        else:
+            target = node.module or ""
+        if target == "__future__":
+            continue
+        add(target)
+        for alias in node.names:
+            if f"{target}.{alias.name}" in MODULES:
+                internal.add(f"{target}.{alias.name}")
+    # A package the module sits in is already being imported when the module runs: no edge.
+    return internal - {module, *_parents(module)}, external
+
+
+def _graph(functions: bool = False) -> dict[str, set[str]]:
+    return {m: _imports(m, functions)[0] for m in MODULES}
+
+
+def _find_cycle(graph: dict[str, set[str]]) -> list[str] | None:
+    """One import cycle as a path ``[a, b, ..., a]``, or None."""
+    state: dict[str, int] = {}  # 1: on the current path, 2: done
+    stack: list[str] = []
+
+    def visit(m: str) -> list[str] | None:
+        state[m] = 1
+        stack.append(m)
+        for n in sorted(graph[m]):
+            if state.get(n) == 1:
+                return [*stack[stack.index(n):], n]
+            if n not in state and (found := visit(n)):
+                return found
+        stack.pop()
+        state[m] = 2
+        return None
+
+    for m in sorted(graph):
+        if m not in state and (found := visit(m)):
+            return found
+    return None
+
+
+def test_the_graph_sees_the_package():
+    # A check on the checker: the modules are found and their imports resolved.
+    graph = _graph()
+    assert {"evsim", "evsim.cli", "evsim.core", "evsim.units"} <= set(graph)
+    assert "evsim.errors" in graph["evsim.cli"]
+    assert "evsim.schedule" in graph["evsim.io.trip"]
+    assert _find_cycle({"a": {"b"}, "b": {"c"}, "c": {"a"}}) == ["a", "b", "c", "a"]
+
+
+def test_no_import_cycle():
+    cycle = _find_cycle(_graph())
+    assert cycle is None, "import cycle: " + " -> ".join(cycle or [])
+
+
+def test_no_import_cycle_even_through_imports_in_functions():
+    # A module may import inside a function to load a heavy library only when needed,
+    # never to hide a cycle.
+    cycle = _find_cycle(_graph(functions=True))
+    assert cycle is None, "import cycle (through imports in functions): " + " -> ".join(
+        cycle or [])
+
+
+@pytest.mark.parametrize("module", sorted(m for m in MODULES if m.startswith("evsim.core")))
+def test_core_imports_no_heavy_library(module):
+    # What importing the module brings in, through every evsim module it imports at
+    # module level (and their parent packages), must not reach pydantic, YAML, pandas
+    # or matplotlib.
+    graph = _graph()
+    came_from: dict[str, str | None] = {module: None}
+    todo = [module]
+    while todo:
+        m = todo.pop()
+        for n in sorted(graph[m] | set(_parents(m))):
+            if n not in came_from:
+                came_from[n] = m
+                todo.append(n)
+    for m in sorted(came_from):
+        bad = sorted(set(_imports(m)[1]) & set(HEAVY))
+        if bad:
+            chain = [m]
+            while came_from[chain[-1]] is not None:
+                chain.append(came_from[chain[-1]])
+            pytest.fail(f"{module} imports {', '.join(bad)} through "
+                        + " <- ".join(chain))
+
+
+def _loaded_after(code: str) -> set[str]:
+    """The top-level modules loaded in a fresh interpreter after running ``code``."""
+    probe = f"{code}\nimport sys\nprint(' '.join(sorted(sys.modules)))"
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                         timeout=300, check=True).stdout
+    return set(out.strip().splitlines()[-1].split())
+
+
+def test_import_evsim_loads_no_heavy_library():
+    # `evsim --version` and every command start here: the public names load on use.
+    loaded = _loaded_after("import evsim")
+    assert not {"numba", "numpy", "pydantic", "yaml", "pandas", "matplotlib"} & loaded
+
+
+def test_a_simulation_on_a_shipped_cycle_loads_no_pandas_nor_plotting():
+    # `evsim run --cycle udds`: the shipped tables are read without pandas; matplotlib
+    # is for plots, scipy.optimize for calibration, the measured-data readers for files.
+    loaded = _loaded_after("from evsim import cli\n"
+                           "cli.main(['run', '--cycle', 'udds', '--json'])")
+    assert not {"pandas", "matplotlib", "scipy.optimize", "evsim.io"} & loaded

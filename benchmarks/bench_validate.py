@@ -14,7 +14,8 @@ from pathlib import Path
 
 import evsim
 from evsim.io import read_trip
-from evsim.studies.validation import SimOptions, simulate_trip
+from evsim.simulation import RunOptions
+from evsim.studies.validation import simulate_trip
 
 ROOT = Path(__file__).resolve().parents[1] / "data" / "measured"
 FILES = [ROOT / "tum_bmw_i3_trips" / "TripA06.csv.gz",
@@ -24,7 +25,7 @@ FILES = [ROOT / "tum_bmw_i3_trips" / "TripA06.csv.gz",
 def main(repeat: int = 5) -> None:
     warnings.simplefilter("ignore")
     v = evsim.load_vehicle("bmw-i3-2014-bev")
-    opts = SimOptions()
+    opts = RunOptions()
     for f in FILES:
         trip = read_trip(f)
         simulate_trip(v, trip, opts)  # warm-up: numba cache load

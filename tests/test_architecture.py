@@ -12,6 +12,7 @@ packages.
 from __future__ import annotations
 
 import ast
+import re
 import subprocess
 import sys
 from collections.abc import Iterator
@@ -196,3 +197,39 @@ def test_a_simulation_on_a_shipped_cycle_loads_no_pandas_nor_plotting():
     loaded = _loaded_after("from evsim import cli\n"
                            "cli.main(['run', '--cycle', 'udds', '--json'])")
     assert not {"pandas", "matplotlib", "scipy.optimize", "evsim.io"} & loaded
+
+
+def _physics_functions() -> list[tuple[str, str]]:
+    """(module file, name) of every public function defined in physics/."""
+    found = []
+    for path in sorted((SRC / "physics").glob("*.py")):
+        for node in ast.parse(path.read_text(encoding="utf-8")).body:
+            if isinstance(node, ast.FunctionDef) and not node.name.startswith("_"):
+                found.append((path.name, node.name))
+    return found
+
+
+def test_every_equation_function_is_what_the_package_calls():
+    # An equation lives in one function of physics/, and the package uses it: a function
+    # only the tests call would be a second, unchecked copy of what the loop computes.
+    sources = {p: p.read_text(encoding="utf-8") for p in SRC.rglob("*.py")}
+    unused = []
+    for file, name in _physics_functions():
+        used = re.compile(rf"\b{name}\b")
+        if not any(used.search(text.replace(f"def {name}(", ""))
+                   for text in sources.values()):
+            unused.append(f"physics/{file}: {name}")
+    assert len(_physics_functions()) > 40  # the search found the equations
+    assert not unused, "called by nothing in the package: " + ", ".join(unused)
+
+
+def test_the_loop_calls_a_step_function_per_block():
+    # core.loop.run reads like Figure 1: the blocks, in order, each one call of core.steps
+    text = (SRC / "core" / "loop.py").read_text(encoding="utf-8")
+    body = text[text.index("def run("):text.index("def allocate(")]
+    order = ["cell_state", "trace_check", "road_step", "trace_step", "driver_step",
+             "demand_step", "drive_efficiency", "limits_step", "shed_regen", "solve_step",
+             "battery_step", "account_step"]
+    at = [body.index(f"s.{name}(") for name in order]
+    assert at == sorted(at)
+    assert body.count("\n") <= 75

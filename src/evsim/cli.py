@@ -108,14 +108,13 @@ def _write_all_or_none(outputs: list[tuple[str, Callable[[str], None]]]) -> None
             Path(tmp).unlink(missing_ok=True)
 
 
-def _jsonable(x: Any) -> Any:
-    if isinstance(x, float):
-        return x if math.isfinite(x) else None
-    if isinstance(x, dict):
-        return {k: _jsonable(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_jsonable(v) for v in x]
-    return x
+def _print_result(result: Any, as_json: bool, **extra: Any) -> None:
+    """Print a result (:mod:`evsim.protocol`): its summary as JSON (with ``extra`` keys
+    added), or its text."""
+    if as_json:
+        print(json.dumps({**result.summary, **extra}, indent=2))
+    else:
+        print(result.format())
 
 
 def _vehicle_overrides(args: argparse.Namespace) -> dict[str, Any]:
@@ -134,30 +133,43 @@ def _vehicle_from_args(args: argparse.Namespace) -> Any:
     return load_vehicle(args.vehicle, overrides or None)
 
 
-def _conditions(args: argparse.Namespace) -> dict[str, Any]:
-    """The ambient / climate options shared by run, validate and calibrate."""
-    return {
-        "ambient_c": (_float_arg(args.ambient_c, "--ambient-c")
-                      if args.ambient_c is not None else None),
-        "cabin_setpoint_c": (_float_arg(args.cabin_setpoint_c, "--cabin-setpoint-c")
-                             if args.cabin_setpoint_c is not None else None),
-        "hvac": args.hvac,
+def _run_options(args: argparse.Namespace) -> Any:
+    """The run options of every command, from its arguments (the one place they are built;
+    an option a command does not offer keeps its default)."""
+    from .simulation import RunOptions
+
+    def number(name: str, flag: str) -> float | None:
+        text = getattr(args, name, None)
+        return None if text is None else _float_arg(text, flag)
+
+    changes: dict[str, Any] = {
+        "dt_s": number("dt", "--dt"),
+        "soc_start": number("soc_start", "--soc-start"),
+        "aux_power_w": number("aux_power_w", "--aux-power-w"),
+        "ambient_c": number("ambient_c", "--ambient-c"),
+        "cabin_setpoint_c": number("cabin_setpoint_c", "--cabin-setpoint-c"),
+        "aux": getattr(args, "aux", None),
+        "hvac": getattr(args, "hvac", None),
+        "mode": getattr(args, "mode", None),
+        "record": getattr(args, "record", None),
     }
+    return RunOptions().replace(**{k: v for k, v in changes.items() if v is not None})
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
     from .simulation import simulate
 
     vehicle = _vehicle_from_args(args)
-    dt = _float_arg(args.dt, "--dt")
-    soc = _float_arg(args.soc_start, "--soc-start") if args.soc_start is not None else None
-    aux_w = _float_arg(args.aux_power_w, "--aux-power-w")
-    cond = _conditions(args)
+    opts = _run_options(args)
     if args.trace:
+        if opts.record == "summary":
+            raise EvsimInputError("a trace needs the full record", field="--record",
+                                  value="summary")
         _check_output(args.trace, "--trace")
     plot_fmt = _check_output(args.plot, "--plot", PLOT_FORMATS) if args.plot else ""
-    res = simulate(vehicle, args.cycle, dt_s=dt, aux=args.aux, soc_start=soc, aux_power_w=aux_w,
-                   **cond)
+    if args.plot and opts.record == "summary":
+        raise EvsimInputError("a plot needs the full record", field="--record", value="summary")
+    res = simulate(vehicle, args.cycle, opts)
     outputs: list[tuple[str, Callable[[str], None]]] = []
     if args.trace:
         outputs.append((args.trace,
@@ -165,29 +177,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     if args.plot:
         outputs.append((args.plot, lambda p: res.plot(p, fmt=plot_fmt)))
     _write_all_or_none(outputs)
-    s = res.summary
-    if args.json:
-        print(json.dumps(_jsonable(s), indent=2))
-    else:
-        b = s["breakdown_wh"]
-        print(f"{s['vehicle']} on {s['cycle']}: {s['distance_km']:.3f} km in "
-              f"{s['duration_s']:.0f} s")
-        print(f"  battery energy      {s['battery_energy_wh']:10.1f} Wh  "
-              f"({s['consumption_wh_per_km']:.1f} Wh/km)")
-        print(f"  traction / regen    {s['traction_energy_wh']:10.1f} / "
-              f"{s['regen_energy_wh']:.1f} Wh;  auxiliaries {s['aux_energy_wh']:.1f} Wh")
-        if s["cabin_setpoint_c"] is not None:
-            print(f"  climate control     {s['hvac_energy_wh']:10.1f} Wh  (set point "
-                  f"{s['cabin_setpoint_c']:g} degC)")
-        if s["wall_energy_wh"] is not None:
-            print(f"  from the wall       {s['wall_energy_wh']:10.1f} Wh  (charger "
-                  f"{s['charger_efficiency']:.3f})")
-        print(f"  SoC                 {s['soc_start']:.4f} -> {s['soc_end']:.4f}")
-        print(f"  max speed error     {s['max_speed_error_kmh']:10.2f} km/h")
-        print("  where the energy went [Wh]:")
-        for k, val in b.items():
-            print(f"    {k:<24s}{val:10.1f}")
-        print(f"  energy audit residual {s['energy_balance_residual_pct']:.2e} %")
+    _print_result(res, args.json)
     return 0
 
 
@@ -205,18 +195,12 @@ def _parse_phases(text: str | None) -> list[int] | None:
     return out
 
 
-def _sim_options(args: argparse.Namespace) -> Any:
-    from .studies.validation import SimOptions
-
-    return SimOptions(dt_s=_float_arg(args.dt, "--dt"), phases=_parse_phases(args.phases),
-                      **_conditions(args))
-
-
 def _cmd_validate(args: argparse.Namespace) -> int:
-    from .studies.validation import compare, format_table, load_trips, summarise
+    from .studies.validation import ValidationResult, compare, load_trips
 
     vehicle = _vehicle_from_args(args)
-    opts = _sim_options(args)
+    opts = _run_options(args)
+    phases = _parse_phases(args.phases)
     plot_dir = None
     if args.plot_dir:
         plot_dir = Path(args.plot_dir)
@@ -226,7 +210,7 @@ def _cmd_validate(args: argparse.Namespace) -> int:
         if not parent.is_dir():
             raise EvsimInputError("its parent folder does not exist", source=args.plot_dir,
                                   field="--plot-dir")
-    trips = load_trips(args.files, opts.phases)
+    trips = load_trips(args.files, phases)
     comps = compare(vehicle, trips, opts)
     if plot_dir is not None:
         created = not plot_dir.exists()
@@ -240,13 +224,7 @@ def _cmd_validate(args: argparse.Namespace) -> int:
             if created:
                 shutil.rmtree(plot_dir, ignore_errors=True)
             raise
-    if args.json:
-        out = {"vehicle": vehicle.name, "files": [c.row() for c in comps],
-               "summary": summarise(comps)}
-        print(json.dumps(_jsonable(out), indent=2))
-    else:
-        print(format_table(comps, f"{vehicle.name}: simulated against measured battery "
-                                  "energy"))
+    _print_result(ValidationResult(vehicle.name, comps), args.json)
     return 0
 
 
@@ -262,15 +240,16 @@ def _unique_stems(names: list[str]) -> list[str]:
 
 def _cmd_calibrate(args: argparse.Namespace) -> int:
     from .studies.calibration import calibrate, calibrated_vehicle_yaml, parse_params
-    from .studies.validation import format_table, load_trips
+    from .studies.validation import load_trips
 
     params = parse_params(args.params)
     base = _vehicle_from_args(args)
-    opts = _sim_options(args)
+    opts = _run_options(args)
+    phases = _parse_phases(args.phases)
     out_path = args.out or f"{base.name}-calibrated.yaml"
     _check_output(out_path, "--out")
-    fit = load_trips(args.files, opts.phases)
-    holdout = load_trips(args.holdout or [], opts.phases)
+    fit = load_trips(args.files, phases)
+    holdout = load_trips(args.holdout or [], phases)
     res = calibrate(base, params, fit, holdout, opts)
     text = calibrated_vehicle_yaml(res, args.vehicle, _vehicle_overrides(args),
                                    [t.source for t in fit], [t.source for t in holdout])
@@ -280,20 +259,9 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
 
     _write_all_or_none([(out_path, _write)])
     if args.json:
-        rep = res.report()
-        rep["output"] = out_path
-        print(json.dumps(_jsonable(rep), indent=2))
+        _print_result(res, True, output=out_path)
         return 0
-    print(f"{base.name}: fitted {', '.join(p.name for p in res.params)} on {len(fit)} file(s)"
-          f" ({res.evaluations} evaluations; {res.message})")
-    for p, v0, v in zip(res.params, res.initial, res.values, strict=True):
-        print(f"  {p.name:<24s}{v0:>12.5g} -> {v:<12.5g} {p.unit:<3s} bounds "
-              f"[{p.bounds[0]:g}, {p.bounds[1]:g}]")
-    print(format_table(res.fit_before, "fit files, before:"))
-    print(format_table(res.fit_after, "fit files, after:"))
-    if holdout:
-        print(format_table(res.holdout_before, "held-out files, before:"))
-        print(format_table(res.holdout_after, "held-out files, after:"))
+    _print_result(res, False)
     print(f"calibrated vehicle written to {out_path}")
     return 0
 
@@ -304,30 +272,23 @@ def _cmd_estimate(args: argparse.Namespace) -> int:
     from .studies.validation import load_trips
 
     vehicle = _vehicle_from_args(args)
-    opts = _sim_options(args)
+    opts = _run_options(args)
     every = _float_arg(args.every, "--every")
     plot_fmt = _check_output(args.plot, "--plot", PLOT_FORMATS) if args.plot else ""
-    (trip,) = load_trips([args.file], opts.phases)
+    (trip,) = load_trips([args.file], _parse_phases(args.phases))
     if DT_MIN_S <= opts.dt_s <= DT_MAX_S:  # else the simulation reports the time step
         check_every(every, opts.dt_s, trip.duration_s, field="--every")
     est = replay(vehicle, trip, opts, every_s=every)
     if args.plot:
         _write_all_or_none([(args.plot, lambda p: est.plot(p, fmt=plot_fmt))])
-    if args.json:
-        print(json.dumps(_jsonable(est.summary()), indent=2))
-    else:
-        print(est.format_table())
+    _print_result(est, args.json)
     return 0
 
 
 def _cmd_paper(args: argparse.Namespace) -> int:
-    from .procedures.paper import format_report, reproduce
+    from .procedures.paper import reproduce
 
-    rep = reproduce(args.vehicle, dt_s=_float_arg(args.dt, "--dt"))
-    if args.json:
-        print(json.dumps(_jsonable(rep), indent=2))
-    else:
-        print(format_report(rep))
+    _print_result(reproduce(args.vehicle, dt_s=_float_arg(args.dt, "--dt")), args.json)
     return 0
 
 
@@ -344,15 +305,8 @@ def _cmd_range(args: argparse.Namespace) -> int:
         _check_output(args.samples_csv, "--samples-csv")
     plot_fmt = _check_output(args.plot, "--plot", PLOT_FORMATS) if args.plot else ""
     spec = load_uncertainty(args.uncertainty).scaled(spread)
-    cond = _conditions(args)
-    if cond.pop("hvac") == "off":
-        cond["cabin_setpoint_c"] = None
-    rd = range_uncertainty(
-        vehicle, args.cycle, samples=samples, seed=seed, spec=spec,
-        soc_start=(_float_arg(args.soc_start, "--soc-start") if args.soc_start is not None
-                   else None),
-        dt_s=_float_arg(args.dt, "--dt"), aux=args.aux,
-        aux_power_w=_float_arg(args.aux_power_w, "--aux-power-w"), **cond)
+    rd = range_uncertainty(vehicle, args.cycle, _run_options(args), samples=samples, seed=seed,
+                           spec=spec)
     outputs: list[tuple[str, Callable[[str], None]]] = []
     if args.samples_csv:
         outputs.append((args.samples_csv,
@@ -360,34 +314,14 @@ def _cmd_range(args: argparse.Namespace) -> int:
     if args.plot:
         outputs.append((args.plot, lambda p: rd.plot(p, fmt=plot_fmt)))
     _write_all_or_none(outputs)
-    s = rd.summary
-    if args.json:
-        print(json.dumps(_jsonable(s), indent=2))
-        return 0
-    pt, r = s["point"], s["range_km"]
-    print(f"{s['vehicle']} on {s['cycle']}, repeated to depletion (SoC {s['soc_start']:.3f} -> "
-          f"{s['soc_min']:.3f}), on the road at {s['ambient_c']:.1f} degC")
-    print(f"  point estimate  {pt['range_km']:7.1f} km ({pt['range_mi']:.1f} mi), "
-          f"{pt['consumption_wh_per_km']:.1f} Wh/km, stop: {pt['stop_reason']}")
-    print(f"  energy          used {pt['used_energy_wh']:.0f} Wh + remaining "
-          f"{pt['remaining_energy_wh']:.1f} Wh = usable {pt['usable_energy_wh']:.0f} Wh "
-          f"({pt['energy_closure_pct']:+.2e} %)")
-    if s["samples"]:
-        print(f"  Monte Carlo     {s['samples']} samples (seed {s['seed']}): P10 {r['p10']:.1f}"
-              f"  P50 {r['p50']:.1f}  P90 {r['p90']:.1f} km;  mean {r['mean']:.1f}, sd "
-              f"{r['sd']:.1f} km")
-    print(f"  wall time       {s['wall_time_s']:.2f} s, threads: {s['workers']}")
+    _print_result(rd, args.json)
     return 0
 
 
 def _cmd_label(args: argparse.Namespace) -> int:
-    from .procedures.label import format_label, label
+    from .procedures.label import label
 
-    rep = label(_vehicle_from_args(args), dt_s=_float_arg(args.dt, "--dt"))
-    if args.json:
-        print(json.dumps(_jsonable(rep), indent=2))
-    else:
-        print(format_label(rep))
+    _print_result(label(_vehicle_from_args(args), dt_s=_float_arg(args.dt, "--dt")), args.json)
     return 0
 
 
@@ -479,6 +413,11 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--aux-power-w", default="0",
                    help="extra constant load drawn from the HV battery, W")
     r.add_argument("--soc-start", default=None, help="initial state of charge, 0..1")
+    r.add_argument("--mode", choices=("forward", "backward"), default="forward",
+                   help="forward: a PI driver follows the trace (the paper's model); "
+                   "backward: the speed is the trace and the wheel force comes from it")
+    r.add_argument("--record", choices=("full", "summary"), default="full",
+                   help="summary: keep no time series (faster; no --trace or --plot)")
     _add_vehicle_options(r)
     _add_condition_options(r)
     r.add_argument("--json", action="store_true", help="print the summary as JSON")

@@ -1,9 +1,11 @@
-"""The result of a simulation: summary, time series, energy breakdown, audit, plot."""
+"""The result of a simulation: summary, time series, energy breakdown, audit, text, plot.
+
+:class:`Result` follows the result protocol of :mod:`evsim.protocol`.
+"""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -11,10 +13,12 @@ import numpy as np
 from .core.layouts import CHANNELS
 from .errors import EvsimInputError
 from .physics.energy import battery_energy_wh, consumption_wh_per_km
+from .protocol import PlotPath, finish_plot, given_axes, json_ready, new_figure, plot_target
 from .units import J_PER_WH, MPS_TO_KMH
 
 if TYPE_CHECKING:
     import pandas as pd
+    from matplotlib.figure import Figure
 
     from .cycles import Cycle
     from .vehicle.schema import Vehicle
@@ -34,12 +38,13 @@ AUDIT_TERMS = ("aero", "rolling", "grade", "inertia", "friction_brakes",
 
 @dataclass
 class Result:
-    """Outcome of :func:`evsim.simulate`.
+    """Outcome of :func:`evsim.simulate` (the result protocol of :mod:`evsim.protocol`:
+    ``summary``, ``to_pandas()``, ``format()``, ``plot()``).
 
     Attributes
     ----------
     summary : dict
-        The headline figures (the keys of ``evsim run --json``).
+        The headline figures (the keys of ``evsim run --json``), JSON-ready.
     breakdown_wh : dict
         Where the battery's energy went [W h]. The terms of :data:`AUDIT_TERMS`
         add up to the net battery terminal energy; ``battery_losses`` (inside the
@@ -172,10 +177,11 @@ class Result:
 
     @property
     def summary(self) -> dict[str, Any]:
+        """The headline figures (the keys of ``evsim run --json``), JSON-ready."""
         e = self.battery_energy_wh
         err_max = float(self.totals["speed_error_max_mps"] * MPS_TO_KMH)
         err_min = float(self.totals["speed_error_min_mps"] * MPS_TO_KMH)
-        return {
+        return json_ready({
             "vehicle": self.vehicle.name,
             "cycle": self.cycle.name,
             "dt_s": self.dt_s,
@@ -210,10 +216,12 @@ class Result:
             "trace_short_km": max(self.schedule_distance_km - self.distance_km, 0.0),
             "energy_balance_residual_pct": self.audit["residual_pct"],
             "breakdown_wh": self.breakdown_wh,
-        }
+        })
 
     def to_pandas(self) -> pd.DataFrame:
-        """The time series, one row per step, indexed by ``time_s``."""
+        """The time series, one row per step, indexed by ``time_s``: the channels of
+        :data:`evsim.core.layouts.CHANNELS`, then ``speed_kmh``, ``speed_ref_kmh`` and
+        the cumulative ``battery_energy_wh``."""
         import pandas as pd
 
         df = pd.DataFrame({name: self.channel(name) for name in CHANNELS.names or ()})
@@ -223,11 +231,43 @@ class Result:
         df["battery_energy_wh"] = np.cumsum(df["battery_power_w"].to_numpy()) * self.dt_s / J_PER_WH
         return df.set_index("time_s")
 
-    def plot(self, path: str | Path | None = None, *, fmt: str | None = None):
+    def format(self) -> str:
+        """The text ``evsim run`` prints: distance, energies, SoC, speed error and where
+        the energy went."""
+        s = self.summary
+        lines = [
+            f"{s['vehicle']} on {s['cycle']}: {s['distance_km']:.3f} km in "
+            f"{s['duration_s']:.0f} s",
+            f"  battery energy      {s['battery_energy_wh']:10.1f} Wh  "
+            f"({_num(s['consumption_wh_per_km'], '.1f')} Wh/km)",
+            f"  traction / regen    {s['traction_energy_wh']:10.1f} / "
+            f"{s['regen_energy_wh']:.1f} Wh;  auxiliaries {s['aux_energy_wh']:.1f} Wh",
+        ]
+        if s["cabin_setpoint_c"] is not None:
+            lines.append(f"  climate control     {s['hvac_energy_wh']:10.1f} Wh  (set point "
+                         f"{s['cabin_setpoint_c']:g} degC)")
+        if s["wall_energy_wh"] is not None:
+            lines.append(f"  from the wall       {s['wall_energy_wh']:10.1f} Wh  (charger "
+                         f"{s['charger_efficiency']:.3f})")
+        lines.append(f"  SoC                 {s['soc_start']:.4f} -> {s['soc_end']:.4f}")
+        lines.append(f"  max speed error     {s['max_speed_error_kmh']:10.2f} km/h")
+        lines.append("  where the energy went [Wh]:")
+        lines += [f"    {k:<24s}{val:10.1f}" for k, val in s["breakdown_wh"].items()]
+        lines.append("  energy audit residual "
+                     f"{_num(s['energy_balance_residual_pct'], '.2e')} %")
+        return "\n".join(lines)
+
+    def plot(self, ax: Any = None, *, path: PlotPath | None = None,
+             fmt: str | None = None) -> Figure:
         """Speed (reference and actual), battery power and SoC against time.
 
         Parameters
         ----------
+        ax : matplotlib Axes or sequence of Axes, optional
+            Where to draw: None, a new figure with the three panels; one Axes, the
+            speed panel alone; a sequence of up to three Axes, the speed, battery power
+            and SoC panels in that order. A file name in its place is taken as ``path``
+            (``res.plot("out.png")``).
         path : str or path, optional
             Where to save the figure.
         fmt : str, optional
@@ -237,30 +277,34 @@ class Result:
         Returns
         -------
         matplotlib.figure.Figure
+            The figure drawn into (the caller's, when ``ax`` is given).
         """
-        import matplotlib
-
-        if path is not None:
-            matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
+        ax, path = plot_target(ax, path)
+        own = ax is None
+        if own:
+            fig, axes = new_figure(3, 1, figsize=(10, 7.5), sharex=True)
+        else:
+            axes = given_axes(ax, 3)
+            fig = axes[0].figure
         t = self.time_s
-        fig, axes = plt.subplots(3, 1, figsize=(10, 7.5), sharex=True)
         axes[0].plot(t, self.channel("speed_ref_mps") * MPS_TO_KMH, label="reference", lw=1.0)
         axes[0].plot(t, self.channel("speed_mps") * MPS_TO_KMH, label="simulated", lw=1.0, ls="--")
         axes[0].set_ylabel("speed [km/h]")
         axes[0].legend(loc="upper right")
-        axes[1].plot(t, self.channel("battery_power_w") / 1000.0, lw=0.8)
-        axes[1].axhline(0.0, color="k", lw=0.5)
-        axes[1].set_ylabel("battery power [kW]")
-        axes[2].plot(t, self.channel("soc") * 100.0, lw=1.0)
-        axes[2].set_ylabel("SoC [%]")
-        axes[2].set_xlabel("time [s]")
-        s = self.summary
-        fig.suptitle(f"{s['vehicle']} on {s['cycle']}: {s['consumption_wh_per_km']:.1f} Wh/km, "
-                     f"{s['distance_km']:.2f} km")
-        fig.tight_layout()
-        if path is not None:
-            fig.savefig(path, dpi=110, format=fmt)
-            plt.close(fig)
-        return fig
+        if len(axes) > 1:
+            axes[1].plot(t, self.channel("battery_power_w") / 1000.0, lw=0.8)
+            axes[1].axhline(0.0, color="k", lw=0.5)
+            axes[1].set_ylabel("battery power [kW]")
+        if len(axes) > 2:
+            axes[2].plot(t, self.channel("soc") * 100.0, lw=1.0)
+            axes[2].set_ylabel("SoC [%]")
+        axes[-1].set_xlabel("time [s]")
+        wh_km = consumption_wh_per_km(self.battery_energy_wh, self.distance_km)
+        title = (f"{self.vehicle.name} on {self.cycle.name}: {wh_km:.1f} Wh/km, "
+                 f"{self.distance_km:.2f} km")
+        return finish_plot(fig, axes, own, title, path, fmt, dpi=110)
+
+
+def _num(x: float | None, spec: str) -> str:
+    """A figure of a summary as text: ``nan`` where the summary holds None."""
+    return format(float("nan") if x is None else x, spec)

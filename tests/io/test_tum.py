@@ -311,7 +311,8 @@ def test_payload_from_note(note, kg):
 
 def test_validate_adds_the_stated_payload(write_tum, tmp_path):
     from evsim import load_vehicle
-    from evsim.studies.validation import Comparison, SimOptions, simulate_trip
+    from evsim.simulation import RunOptions
+    from evsim.studies.validation import Comparison, simulate_trip
 
     rows = [[round(0.1 * i, 1), min(3.6 * 0.1 * i, 50.0), 500, 400.0, -10.0, 80.0, 0.0, 0.0,
              20.0, 25.0] for i in range(600)]
@@ -320,7 +321,7 @@ def test_validate_adds_the_stated_payload(write_tum, tmp_path):
         "Trip,Note\nTripQ08,extra payload 150 kg\n", encoding="utf-8")
     v = load_vehicle("bmw-i3-2014-bev")
     trip = read_tum(p)
-    res = simulate_trip(v, trip, SimOptions())
+    res = simulate_trip(v, trip, RunOptions())
     row = Comparison(trip, res).row()
     # The preset's 1417.5 kg plus the note's 150 kg.
     assert row["mass_kg"] == pytest.approx(1567.5)

@@ -22,7 +22,7 @@ from evsim import cli
 from evsim.cycles import Cycle
 from evsim.errors import EvsimInputError
 from evsim.io import read_trip
-from evsim.simulation import simulate
+from evsim.simulation import RunOptions, simulate
 from evsim.studies.estimation import (
     CORRECTION_BOUNDS,
     ESTIMATORS,
@@ -34,7 +34,6 @@ from evsim.studies.estimation import (
     replay,
     trailing_mean,
 )
-from evsim.studies.validation import SimOptions
 from evsim.vehicle import load_vehicle
 
 BEV = "bmw-i3-2014-bev"
@@ -197,7 +196,7 @@ def synthetic_csv(tmp_path_factory) -> Path:
 
 @pytest.fixture(scope="module")
 def synthetic(synthetic_csv) -> OnlineEstimate:
-    return replay(load_vehicle(BEV), read_trip(synthetic_csv), SimOptions(dt_s=DT_S),
+    return replay(load_vehicle(BEV), read_trip(synthetic_csv), RunOptions(dt_s=DT_S),
                   every_s=EVERY_S)
 
 
@@ -233,7 +232,7 @@ def test_synthetic_history_misses_the_motorway(synthetic):
 
 
 def test_synthetic_scoring_bookkeeping(synthetic):
-    s = synthetic.summary()
+    s = synthetic.summary
     assert set(s["estimators"]) == set(ESTIMATORS)
     assert list(s["estimators"]["model"]["mae_pct_by_fraction"]) == BIN_LABELS
     assert s["moments_in_headline"] <= s["moments_scored"] <= s["moments"]
@@ -250,7 +249,7 @@ def test_synthetic_scoring_bookkeeping(synthetic):
     assert len(df) == 150 and df.index.name == "time_s"
     assert {"true_remaining_wh", "history_wh", "model_wh", "corrected_wh",
             "model_error_pct", "scored"} <= set(df.columns)
-    table = synthetic.format_table()
+    table = synthetic.format()
     assert "90-100 *" in table and "headline" in table
 
 

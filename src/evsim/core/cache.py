@@ -7,8 +7,8 @@ the step functions and the physics of other files, so an edit of, say,
 stamp every cache entry with one digest of all the sources the compiled code is
 made of (:data:`COMPILED_PACKAGES`): any edit of any of them recompiles the lot.
 
-It must run before the first compiled function of evsim is defined; the package's
-``__init__`` calls it first of all.
+It must run before the first compiled function of evsim is defined: ``evsim.core``
+calls it on import, and ``evsim.physics`` imports ``evsim.core`` before its own modules.
 """
 
 from __future__ import annotations

@@ -33,15 +33,21 @@ longer follow it; range = distance, consumption = AC recharge energy / range.
 
 from __future__ import annotations
 
-from typing import Any
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 from ..errors import EvsimInputError
+from ..protocol import PlotPath, ReportMapping, finish_plot, given_axes, new_figure, plot_target
 from ..studies.depletion import RangeResult, range_to_depletion
 from ..units import M_PER_MI, kwh_per_mi
 from ..vehicle.loading import load_vehicle
 from ..vehicle.schema import Vehicle
 from . import epa, gtr15
 from .paper import EPA_CYCLES, at_test_mass, epa_test
+
+if TYPE_CHECKING:
+    import pandas as pd
+    from matplotlib.figure import Figure
 
 #: Test-cell temperatures [degC]: SAE J1634 / 40 CFR 86.130 (20-30 degC), GTR 15 Type 1
 #: (23 +- 5 degC), R101 (20-30 degC): the middle of each band.
@@ -170,24 +176,114 @@ def nedc(vehicle: Vehicle, dt_s: float = 0.1) -> dict[str, Any]:
     }
 
 
-def label(vehicle: Vehicle | str, dt_s: float = 0.1) -> dict[str, Any]:
+def label(vehicle: Vehicle | str, dt_s: float = 0.1) -> LabelResult:
     """EPA (2-cycle, and the paper's 5-cycle beside it), WLTP and NEDC figures.
 
     Returns
     -------
-    dict
-        ``vehicle``, ``epa`` (``city_mpge``, ``highway_mpge``, ``combined_mpge``,
-        ``combined_kwh_per_100mi``, ``range_mi``, ...), ``epa_5cycle_paper``, ``wltp``
-        (``combined_wh_per_km``, ``range_km``, ...) and ``nedc`` (``wh_per_km``,
-        ``range_km``, ...).
+    LabelResult
+        Reads like the dict of its ``summary``: ``vehicle``, ``epa`` (``city_mpge``,
+        ``highway_mpge``, ``combined_mpge``, ``combined_kwh_per_100mi``, ``range_mi``,
+        ...), ``epa_5cycle_paper``, ``wltp`` (``combined_wh_per_km``, ``range_km``, ...)
+        and ``nedc`` (``wh_per_km``, ``range_km``, ...).
     """
     v = load_vehicle(vehicle) if not isinstance(vehicle, Vehicle) else vehicle
-    return {"vehicle": v.name, "epa": epa_two_cycle(v, dt_s),
+    return LabelResult({"vehicle": v.name, "epa": epa_two_cycle(v, dt_s),
             "epa_5cycle_paper": epa_five_cycle_paper(v, dt_s), "wltp": wltp(v, dt_s),
-            "nedc": nedc(v, dt_s)}
+            "nedc": nedc(v, dt_s)})
 
 
-def format_label(rep: dict[str, Any]) -> str:
+#: The tests of :meth:`LabelResult.to_pandas`: name, cycle, section of the report.
+LABEL_TESTS = (("EPA city", "udds", "epa"), ("EPA highway", "hwfet", "epa"),
+               ("WLTP", "wltc_class3b", "wltp"), ("NEDC", "nedc", "nedc"))
+
+
+@dataclass(eq=False)
+class LabelResult(ReportMapping):
+    """The certification figures of :func:`label` (the result protocol of
+    :mod:`evsim.protocol`); reads like the dict of its ``summary``
+    (``label(bev)["epa"]["combined_mpge"]``).
+
+    Attributes
+    ----------
+    report : dict
+        ``vehicle``, ``epa``, ``epa_5cycle_paper``, ``wltp`` and ``nedc`` (the keys of
+        ``evsim label --json``).
+    """
+
+    report: dict[str, Any]
+
+    def to_pandas(self) -> pd.DataFrame:
+        """One row per test driven to depletion (EPA city on UDDS, EPA highway on HWFET,
+        WLTP, NEDC): ``test``, ``cycle``, ``label_wh_per_km`` (the figure the label
+        gives, from the wall: EPA after its 0.7 adjustment), ``label_range_km`` (EPA
+        adjusted, WLTP PER, NEDC range), ``distance_km`` (driven to the end of the test),
+        ``wall_wh_per_km``, ``battery_wh_per_km``, ``stop_reason``, ``cycles_driven``,
+        ``test_mass_kg`` and ``ambient_c``."""
+        import pandas as pd
+
+        s = self.summary
+        e, w, n = s["epa"], s["wltp"], s["nedc"]
+        per_km = 1e4 / M_PER_MI  # kWh/100 mi -> Wh/km
+        km = M_PER_MI / 1000.0
+        figures = {
+            "udds": (e["city_kwh_per_100mi"] * per_km, e["city_range_mi"] * km,
+                     e["udds"]["range_km"], e["udds"]),
+            "hwfet": (e["highway_kwh_per_100mi"] * per_km, e["highway_range_mi"] * km,
+                      e["hwfet"]["range_km"], e["hwfet"]),
+            "wltc_class3b": (w["combined_wh_per_km"], w["range_km"],
+                             w["distance_to_break_off_km"], w),
+            "nedc": (n["wh_per_km"], n["range_km"], n["range_km"], n),
+        }
+        rows = []
+        for test, cycle, section in LABEL_TESTS:
+            wh, rng, dist, run = figures[cycle]
+            rows.append({"test": test, "cycle": cycle, "label_wh_per_km": wh,
+                         "label_range_km": rng, "distance_km": dist,
+                         "wall_wh_per_km": run["wall_wh_per_km"],
+                         "battery_wh_per_km": run["battery_wh_per_km"],
+                         "stop_reason": run["stop_reason"],
+                         "cycles_driven": run["cycles_driven"],
+                         "test_mass_kg": s[section]["test_mass_kg"],
+                         "ambient_c": s[section]["ambient_c"]})
+        return pd.DataFrame(rows)
+
+    def format(self) -> str:
+        """The text ``evsim label`` prints."""
+        return _format_label(self.summary)
+
+    def plot(self, ax: Any = None, *, path: PlotPath | None = None,
+             fmt: str | None = None) -> Figure:
+        """The label consumption of each test as bars, its range written above.
+
+        Parameters
+        ----------
+        ax : matplotlib Axes, optional
+            Where to draw; None: a new figure. A file name in its place is taken as
+            ``path``.
+        path : str or path, optional
+            Where to save the figure; ``fmt`` its format (default: from the extension).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        ax, path = plot_target(ax, path)
+        df = self.to_pandas()
+        own = ax is None
+        if own:
+            fig, a = new_figure(figsize=(8, 4.5))
+        else:
+            a = given_axes(ax, 1)[0]
+            fig = a.figure
+        bars = a.bar(df["test"], df["label_wh_per_km"], color="C0")
+        a.bar_label(bars, labels=[f"{r:.0f} km" for r in df["label_range_km"]], fontsize=8)
+        a.set_ylabel("consumption from the wall [Wh/km]")
+        title = f"{self.report['vehicle']}: certification figures (simulated)"
+        return finish_plot(fig, [a], own, title, path, fmt, dpi=100)
+
+
+def _format_label(rep: dict[str, Any]) -> str:
     """Plain-text report of :func:`label`."""
     e, f, w, n = rep["epa"], rep["epa_5cycle_paper"], rep["wltp"], rep["nedc"]
     return "\n".join([

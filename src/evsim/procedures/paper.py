@@ -16,12 +16,20 @@ Test set-up, from the paper's section 3.1 where it says so, else evsim's choice:
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
 from ..cycles import load_cycle
 from ..physics.energy import consumption_wh_per_km
+from ..protocol import PlotPath, ReportMapping, finish_plot, given_axes, new_figure, plot_target
 from ..simulation import simulate
 from ..vehicle.loading import load_vehicle
 from ..vehicle.schema import Vehicle
 from .epa import five_cycle
+
+if TYPE_CHECKING:
+    import pandas as pd
+    from matplotlib.figure import Figure
 
 EPA_CYCLES = ("ftp75", "sc03", "us06", "hwfet")
 
@@ -106,32 +114,119 @@ def table2(vehicle: Vehicle, dt_s: float = 0.1) -> list[dict[str, float]]:
     return rows
 
 
-def reproduce(vehicle: Vehicle | str = "bmw-i3-2014-rex", dt_s: float = 0.1) -> dict:
-    """Tables 2, 4 and 5 for a vehicle (default: the paper's case study)."""
+def reproduce(vehicle: Vehicle | str = "bmw-i3-2014-rex", dt_s: float = 0.1) -> PaperResult:
+    """Tables 2, 4 and 5 for a vehicle (default: the paper's case study).
+
+    Returns
+    -------
+    PaperResult
+        Reads like the dict of its ``summary``: ``vehicle``, ``table4``, ``table5``,
+        ``table2`` and ``paper`` (the paper's own tables).
+    """
     v = load_vehicle(vehicle) if not isinstance(vehicle, Vehicle) else vehicle
     t4 = table4(v, dt_s)
-    return {"vehicle": v.name, "table4": t4, "table5": table5(t4), "table2": table2(v, dt_s),
-            "paper": {"table4": PAPER_TABLE4, "table5": PAPER_TABLE5,
-                      "table2": [dict(zip(("p", "i", "distance_km", "wh_per_km",
-                                           "max_speed_error_pos_kmh",
-                                           "max_speed_error_neg_kmh"), r, strict=True))
-                                 for r in PAPER_TABLE2]}}
+    paper_t2 = [dict(zip(("p", "i", "distance_km", "wh_per_km", "max_speed_error_pos_kmh",
+                          "max_speed_error_neg_kmh"), r, strict=True)) for r in PAPER_TABLE2]
+    return PaperResult({"vehicle": v.name, "table4": t4, "table5": table5(t4),
+                        "table2": table2(v, dt_s),
+                        "paper": {"table4": PAPER_TABLE4, "table5": PAPER_TABLE5,
+                                  "table2": paper_t2}})
 
 
 def _pct(ours: float, theirs: float) -> str:
     return f"{100.0 * (ours / theirs - 1.0):+6.1f} %"
 
 
-def format_report(rep: dict) -> str:
+#: The rows of Table 4, by key, as the text report names them.
+TABLE4_LABELS = {"nedc": "NEDC (2 x NEDC from full charge)", "ftp75": "FTP-75", "sc03": "SC03",
+                 "us06": "US06", "hwfet": "HWFET", "city_running": "EPA 1/City running FE",
+                 "city_fc": "EPA City FC", "highway_running": "EPA 1/Highway running FE",
+                 "highway_fc": "EPA Highway FC", "combined_fc": "EPA Combined FC"}
+
+
+@dataclass(eq=False)
+class PaperResult(ReportMapping):
+    """The paper's Tables 2, 4 and 5 reproduced (:func:`reproduce`; the result protocol
+    of :mod:`evsim.protocol`); reads like the dict of its ``summary``
+    (``reproduce()["table4"]["case1"]["nedc"]``).
+
+    Attributes
+    ----------
+    report : dict
+        ``vehicle``, ``table4``, ``table5``, ``table2`` and ``paper`` (the keys of
+        ``evsim paper --json``).
+    """
+
+    report: dict[str, Any]
+
+    def to_pandas(self) -> pd.DataFrame:
+        """Table 4, one row per entry (``nedc``, ``ftp75``, ..., ``combined_fc``), indexed
+        by ``key``: ``label``, then for each case ``case1`` / ``case2`` (evsim [Wh/km]),
+        ``case1_paper`` / ``case2_paper`` (the paper's) and ``case1_diff_pct`` /
+        ``case2_diff_pct`` (evsim against the paper [%])."""
+        import pandas as pd
+
+        t4 = self.summary["table4"]
+        rows = []
+        for key, label in TABLE4_LABELS.items():
+            row: dict[str, Any] = {"key": key, "label": label}
+            for case in ("case1", "case2"):
+                ours, theirs = t4[case][key], PAPER_TABLE4[case][key]
+                row[case] = ours
+                row[f"{case}_paper"] = theirs
+                row[f"{case}_diff_pct"] = 100.0 * (ours / theirs - 1.0)
+            rows.append(row)
+        return pd.DataFrame(rows).set_index("key")
+
+    def format(self) -> str:
+        """The text ``evsim paper`` prints: the tables, ours beside the paper's."""
+        return _format_report(self.summary)
+
+    def plot(self, ax: Any = None, *, path: PlotPath | None = None,
+             fmt: str | None = None) -> Figure:
+        """Table 4 as bars: evsim beside the paper, for cases 1 and 2.
+
+        Parameters
+        ----------
+        ax : matplotlib Axes, optional
+            Where to draw; None: a new figure. A file name in its place is taken as
+            ``path``.
+        path : str or path, optional
+            Where to save the figure; ``fmt`` its format (default: from the extension).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        import numpy as np
+
+        ax, path = plot_target(ax, path)
+        df = self.to_pandas()
+        own = ax is None
+        if own:
+            fig, a = new_figure(figsize=(11, 4.8))
+        else:
+            a = given_axes(ax, 1)[0]
+            fig = a.figure
+        x = np.arange(len(df))
+        bars = (("case1", "case 1 evsim", "C0", None), ("case1_paper", "case 1 paper", "C0", "//"),
+                ("case2", "case 2 evsim", "C1", None), ("case2_paper", "case 2 paper", "C1", "//"))
+        for i, (col, name, color, hatch) in enumerate(bars):
+            a.bar(x + (i - 1.5) * 0.2, df[col], 0.2, label=name, color=color, hatch=hatch,
+                  alpha=0.6 if hatch else 1.0, edgecolor="0.3")
+        a.set_xticks(x, df["label"], rotation=30, ha="right", fontsize=8)
+        a.set_ylabel("energy consumption [Wh/km]")
+        a.legend(loc="upper left", fontsize=8, ncols=2)
+        title = f"Table 4 reproduced with evsim ({self.report['vehicle']}) beside the paper"
+        return finish_plot(fig, [a], own, title, path, fmt, dpi=100)
+
+
+def _format_report(rep: dict) -> str:
     """Plain-text tables: ours beside the paper's, with the difference in %."""
     lines = [f"Miri, Fotouhi & Ewin (2021) reproduced with evsim, vehicle {rep['vehicle']}", ""]
     lines.append("Table 4  Energy consumption [Wh/km]      case 1: evsim   paper   diff"
                  "     | case 2: evsim   paper   diff")
-    labels = {"nedc": "NEDC (2 x NEDC from full charge)", "ftp75": "FTP-75", "sc03": "SC03",
-              "us06": "US06", "hwfet": "HWFET", "city_running": "EPA 1/City running FE",
-              "city_fc": "EPA City FC", "highway_running": "EPA 1/Highway running FE",
-              "highway_fc": "EPA Highway FC", "combined_fc": "EPA Combined FC"}
-    for key, label in labels.items():
+    for key, label in TABLE4_LABELS.items():
         cells = []
         for case in ("case1", "case2"):
             ours, theirs = rep["table4"][case][key], PAPER_TABLE4[case][key]

@@ -16,16 +16,22 @@ import datetime as _dt
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import yaml
 
 from ..errors import EvsimInputError
 from ..io import Trip
+from ..protocol import PlotPath, finish_plot, given_axes, json_ready, new_figure, plot_target
+from ..simulation import RunOptions
 from ..vehicle.loading import list_presets
 from ..vehicle.schema import Vehicle
-from .validation import Comparison, SimOptions, compare, summarise
+from .validation import Comparison, ValidationResult, compare, summarise
+
+if TYPE_CHECKING:
+    import pandas as pd
+    from matplotlib.figure import Figure
 
 
 @dataclass(frozen=True)
@@ -110,7 +116,7 @@ def overrides_for(base: Vehicle, params: Sequence[Parameter], x: Sequence[float]
 
 @dataclass
 class CalibrationResult:
-    """Outcome of :func:`calibrate`."""
+    """Outcome of :func:`calibrate` (the result protocol of :mod:`evsim.protocol`)."""
 
     base: Vehicle
     vehicle: Vehicle
@@ -125,15 +131,17 @@ class CalibrationResult:
     converged: bool
     message: str
 
-    def report(self) -> dict[str, Any]:
-        """The figures of ``evsim calibrate --json``."""
+    @property
+    def summary(self) -> dict[str, Any]:
+        """The figures of ``evsim calibrate --json`` (the command adds ``output``, the file
+        written), JSON-ready."""
         keys = ("file", "distance_km", "measured_battery_energy_wh",
                 "simulated_battery_energy_wh", "error_pct")
 
         def rows(cs: list[Comparison]) -> list[dict[str, Any]]:
             return [{k: row[k] for k in keys} for row in (c.row() for c in cs)]
 
-        return {
+        return json_ready({
             "vehicle": self.base.name,
             "parameters": {p.name: {"initial": i, "fitted": v, "unit": p.unit,
                                     "bounds": list(p.bounds),
@@ -149,11 +157,86 @@ class CalibrationResult:
             "evaluations": self.evaluations,
             "converged": self.converged,
             "message": self.message,
-        }
+        })
+
+    def _sets(self) -> list[tuple[str, list[Comparison], list[Comparison]]]:
+        sets = [("fit", self.fit_before, self.fit_after)]
+        if self.holdout_before:
+            sets.append(("holdout", self.holdout_before, self.holdout_after))
+        return sets
+
+    def to_pandas(self) -> pd.DataFrame:
+        """One row per file, fitted or held out: ``file``, ``name``, ``set`` (``fit`` or
+        ``holdout``), ``distance_km``, ``measured_battery_energy_wh``,
+        ``simulated_before_wh``, ``simulated_after_wh``, ``error_before_pct`` and
+        ``error_after_pct``."""
+        import pandas as pd
+
+        rows = [{"file": b.trip.source, "name": b.trip.name, "set": which,
+                 "distance_km": b.trip.distance_km,
+                 "measured_battery_energy_wh": b.measured_wh,
+                 "simulated_before_wh": b.simulated_wh, "simulated_after_wh": a.simulated_wh,
+                 "error_before_pct": b.error_pct, "error_after_pct": a.error_pct}
+                for which, before, after in self._sets()
+                for b, a in zip(before, after, strict=True)]
+        return pd.DataFrame(rows)
+
+    def format(self) -> str:
+        """The report ``evsim calibrate`` prints: the parameters fitted, and the tables of
+        the files before and after the fit."""
+        lines = [f"{self.base.name}: fitted {', '.join(p.name for p in self.params)} on "
+                 f"{len(self.fit_before)} file(s) ({self.evaluations} evaluations; "
+                 f"{self.message})"]
+        for p, v0, v in zip(self.params, self.initial, self.values, strict=True):
+            lines.append(f"  {p.name:<24s}{v0:>12.5g} -> {v:<12.5g} {p.unit:<3s} bounds "
+                         f"[{p.bounds[0]:g}, {p.bounds[1]:g}]")
+        words = {"fit": "fit files", "holdout": "held-out files"}
+        for which, before, after in self._sets():
+            for when, comps in (("before", before), ("after", after)):
+                title = f"{words[which]}, {when}:"
+                lines.append(ValidationResult(self.base.name, comps, title).format())
+        return "\n".join(lines)
+
+    def plot(self, ax: Any = None, *, path: PlotPath | None = None,
+             fmt: str | None = None) -> Figure:
+        """The battery-energy error of each file before and after the fit, as bars
+        (held-out files marked).
+
+        Parameters
+        ----------
+        ax : matplotlib Axes, optional
+            Where to draw; None: a new figure. A file name in its place is taken as
+            ``path``.
+        path : str or path, optional
+            Where to save the figure; ``fmt`` its format (default: from the extension).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        ax, path = plot_target(ax, path)
+        df = self.to_pandas()
+        own = ax is None
+        if own:
+            fig, a = new_figure(figsize=(max(6.0, 1.2 * len(df) + 3.0), 4.5))
+        else:
+            a = given_axes(ax, 1)[0]
+            fig = a.figure
+        x = np.arange(len(df))
+        a.bar(x - 0.2, df["error_before_pct"], 0.4, label="before")
+        a.bar(x + 0.2, df["error_after_pct"], 0.4, label="after")
+        names = [f"{n} (held out)" if w == "holdout" else n
+                 for n, w in zip(df["name"], df["set"], strict=True)]
+        a.set_xticks(x, names, rotation=30, ha="right")
+        a.axhline(0.0, color="k", lw=0.5)
+        a.set_ylabel("battery energy error [%]")
+        a.legend(loc="best")
+        title = f"{self.base.name}: {', '.join(p.name for p in self.params)} fitted"
+        return finish_plot(fig, [a], own, title, path, fmt, dpi=100)
 
 
 def calibrate(base: Vehicle, params: Sequence[Parameter], fit: Sequence[Trip],
-              holdout: Sequence[Trip] = (), opts: SimOptions | None = None) -> CalibrationResult:
+              holdout: Sequence[Trip] = (), opts: RunOptions | None = None) -> CalibrationResult:
     """Fit ``params`` of ``base`` to the measured battery energy of the ``fit`` trips.
 
     Parameters
@@ -164,8 +247,8 @@ def calibrate(base: Vehicle, params: Sequence[Parameter], fit: Sequence[Trip],
         What to fit (:data:`PARAMETERS`).
     fit, holdout : sequence of Trip
         Files to fit on, and files only to report on.
-    opts : SimOptions, optional
-        How the trips are simulated.
+    opts : RunOptions, optional
+        How the trips are simulated (the run options of :func:`evsim.simulate`).
 
     Returns
     -------
@@ -175,7 +258,7 @@ def calibrate(base: Vehicle, params: Sequence[Parameter], fit: Sequence[Trip],
 
     if not fit:
         raise EvsimInputError("no files to fit on", field="FILE")
-    opts = opts or SimOptions()
+    opts = opts or RunOptions()
     params = list(params)
     x0 = np.array([p.initial(base) for p in params], dtype=np.float64)
     lo = np.array([p.bounds[0] for p in params])
@@ -251,7 +334,7 @@ def calibrated_vehicle_yaml(res: CalibrationResult, base_ref: str,
             sources[path] = (f"evsim calibrate ({today}): {p.name} fitted on "
                              + ", ".join(Path(f).name for f in fit_files))
     data["sources"] = sources
-    rep = res.report()
+    rep = res.summary
     data["calibration"] = {
         "date": today,
         "parameters": {k: {"initial": v["initial"], "fitted": v["fitted"], "unit": v["unit"],

@@ -25,18 +25,33 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
 
 from ..cycles import Cycle, load_cycle
 from ..errors import EvsimInputError
 from ..physics.battery import stored_energy_wh
+from ..protocol import PlotPath, finish_plot, given_axes, json_ready, new_figure, plot_target
 from ..results import Result
-from ..simulation import AuxSpec, Prepared, StopConditions, execute, prepare
+from ..simulation import (
+    Prepared,
+    RunOptions,
+    StopConditions,
+    execute,
+    prepare,
+    run_options,
+)
 from ..units import M_PER_MI
 from ..vehicle.loading import load_vehicle
 from ..vehicle.schema import Vehicle
+
+if TYPE_CHECKING:
+    import pandas as pd
+    from matplotlib.figure import Figure
 
 #: Speed tolerance below the trace [km/h]: the +-2 km/h band of UN R101 / GTR 15 and
 #: 40 CFR 86.115.
@@ -56,7 +71,8 @@ def depletion_stop(soc_min: float) -> StopConditions:
 
 @dataclass
 class RangeResult:
-    """A run to depletion (:func:`range_to_depletion`).
+    """A run to depletion (:func:`range_to_depletion`; the result protocol of
+    :mod:`evsim.protocol`).
 
     Attributes
     ----------
@@ -117,12 +133,12 @@ class RangeResult:
 
     @cached_property
     def summary(self) -> dict[str, Any]:
-        """The figures of ``evsim range``'s point estimate (computed once)."""
+        """The figures of ``evsim range``'s point estimate (computed once), JSON-ready."""
         s = self.result.summary
         d = self.distance_km
         wall = s["wall_energy_wh"]
         one = self.cycle.distance_km
-        return {
+        return json_ready({
             "vehicle": s["vehicle"],
             "cycle": self.cycle.name,
             "dt_s": s["dt_s"],
@@ -149,7 +165,86 @@ class RangeResult:
             "aux_extra_power_w": s["aux_extra_power_w"],
             "base_load_w": s["base_load_w"],
             "max_speed_error_kmh": s["max_speed_error_kmh"],
-        }
+        })
+
+    def to_pandas(self) -> pd.DataFrame:
+        """The run to depletion as a time series, one row per step, indexed by ``time_s``:
+        the columns of :meth:`evsim.results.Result.to_pandas` and ``distance_km``, the
+        distance driven by the start of the step."""
+        df = self.result.to_pandas()
+        df["distance_km"] = _distance_km(self.result)
+        return df
+
+    def format(self) -> str:
+        """The range, the energy used and remaining, and why the run stopped, as text (the
+        point estimate of ``evsim range``)."""
+        s = self.summary
+        place = "on the dynamometer" if self.result.conditions.get("dynamometer") else (
+            "on the road")
+        return "\n".join(range_lines(s, s, place))
+
+    def plot(self, ax: Any = None, *, path: PlotPath | None = None,
+             fmt: str | None = None) -> Figure:
+        """SoC against the distance driven, down to the usable minimum.
+
+        Parameters
+        ----------
+        ax : matplotlib Axes, optional
+            Where to draw; None: a new figure. A file name in its place is taken as
+            ``path``.
+        path : str or path, optional
+            Where to save the figure; ``fmt`` its format (default: from the extension).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        ax, path = plot_target(ax, path)
+        own = ax is None
+        if own:
+            fig, a = new_figure(figsize=(9, 4.5))
+        else:
+            a = given_axes(ax, 1)[0]
+            fig = a.figure
+        a.plot(_distance_km(self.result), self.result.channel("soc") * 100.0, lw=1.0,
+               label="SoC")
+        a.axhline(self.soc_min * 100.0, color="C3", ls="--", lw=1.0, label="usable minimum")
+        a.set_xlabel("distance driven [km]")
+        a.set_ylabel("SoC [%]")
+        a.legend(loc="upper right")
+        title = (f"{self.result.vehicle.name} on {self.cycle.name} to depletion: "
+                 f"{self.distance_km:.1f} km, stop: {self.stop_reason}")
+        return finish_plot(fig, [a], own, title, path, fmt, dpi=110)
+
+
+def _distance_km(res: Result) -> np.ndarray:
+    """Distance driven by the start of each step of a run [km]."""
+    v = res.channel("speed_mps")
+    return np.concatenate([[0.0], np.cumsum(v[:-1])]) * res.dt_s / 1000.0
+
+
+def range_lines(head: Mapping[str, Any], point: Mapping[str, Any],
+                place: str = "on the road") -> list[str]:
+    """The text of a range's point estimate: what was driven, the range and the energy.
+
+    ``head`` holds ``vehicle``, ``cycle``, ``soc_start``, ``soc_min`` and ``ambient_c``;
+    ``point`` is a :attr:`RangeResult.summary`.
+    """
+    amb = head["ambient_c"]
+    at = f"{place} at {amb:.1f} degC" if amb is not None else place
+    return [
+        f"{head['vehicle']} on {head['cycle']}, repeated to depletion (SoC "
+        f"{head['soc_start']:.3f} -> {head['soc_min']:.3f}), {at}",
+        f"  point estimate  {point['range_km']:7.1f} km ({point['range_mi']:.1f} mi), "
+        f"{_fmt(point['consumption_wh_per_km'], '.1f')} Wh/km, stop: {point['stop_reason']}",
+        f"  energy          used {point['used_energy_wh']:.0f} Wh + remaining "
+        f"{point['remaining_energy_wh']:.1f} Wh = usable {point['usable_energy_wh']:.0f} Wh "
+        f"({_fmt(point['energy_closure_pct'], '+.2e')} %)",
+    ]
+
+
+def _fmt(x: float | None, spec: str) -> str:
+    return format(float("nan") if x is None else x, spec)
 
 
 def pack_energy_wh(vehicle: Vehicle, soc_low: float, soc_high: float) -> float:
@@ -179,61 +274,50 @@ def repeats_needed(usable_wh: float, energy_per_pass_wh: float, max_repeats: int
 def prepare_depletion(
     vehicle: Vehicle | str,
     cycle: Cycle | str,
+    options: RunOptions | None = None,
     *,
-    soc_start: float | None = None,
     soc_min: float | None = None,
-    dt_s: float = 0.1,
-    aux: AuxSpec = None,
-    aux_power_w: float = 0.0,
-    ambient_c: float | None = None,
-    cabin_setpoint_c: float | None = None,
-    hvac: str = "auto",
     on_road: bool = False,
     repeats: int | None = None,
     max_repeats: int = MAX_REPEATS,
+    **changes: Any,
 ) -> tuple[Prepared, Cycle, float, int]:
     """Check the arguments of :func:`range_to_depletion` and prepare the repeated run.
 
     Returns the prepared run, the one-pass cycle, the minimum SoC and the repeats in
-    the prepared schedule. Without
-    ``repeats``, one pass is simulated first to guess how many the run needs
-    (:func:`repeats_needed`).
+    the prepared schedule. Without ``repeats``, one pass is simulated first to guess how
+    many the run needs (:func:`repeats_needed`).
     """
+    o = run_options(options, **changes)
     v = load_vehicle(vehicle) if not isinstance(vehicle, Vehicle) else vehicle
     c = load_cycle(cycle)
     if on_road:
         c = dataclasses.replace(c, dynamometer=False)
-    soc0 = _check_soc(v.battery.soc_full if soc_start is None else soc_start, "soc_start")
+    soc0 = _check_soc(v.battery.soc_full if o.soc_start is None else o.soc_start, "soc_start")
     smin = _check_soc(v.battery.soc_min if soc_min is None else soc_min, "soc_min")
     if soc0 <= smin:
         raise EvsimInputError(f"the start SoC must be above the usable minimum ({smin:g})",
                               field="soc_start", value=soc0)
     if not (isinstance(max_repeats, int) and max_repeats >= 1):
         raise EvsimInputError("must be an integer >= 1", field="max_repeats", value=max_repeats)
-    kw: dict[str, Any] = dict(dt_s=dt_s, aux=aux, soc_start=soc0, aux_power_w=aux_power_w,
-                              ambient_c=ambient_c, cabin_setpoint_c=cabin_setpoint_c, hvac=hvac)
+    o = o.replace(soc_start=soc0, stop=depletion_stop(smin))
     if repeats is None:
-        one = execute(prepare(v, c, **kw))
+        one = execute(prepare(v, c, o.replace(record="summary")), stop=StopConditions())
         repeats = repeats_needed(pack_energy_wh(v, smin, soc0), one.battery_energy_wh,
                                  max_repeats)
     repeats = min(repeats, max_repeats)
-    return prepare(v, c.repeat(repeats), **kw), c, smin, repeats
+    return prepare(v, c.repeat(repeats), o), c, smin, repeats
 
 
 def range_to_depletion(
     vehicle: Vehicle | str,
     cycle: Cycle | str,
+    options: RunOptions | None = None,
     *,
-    soc_start: float | None = None,
     soc_min: float | None = None,
-    dt_s: float = 0.1,
-    aux: AuxSpec = None,
-    aux_power_w: float = 0.0,
-    ambient_c: float | None = None,
-    cabin_setpoint_c: float | None = None,
-    hvac: str = "auto",
     on_road: bool = False,
     max_repeats: int = MAX_REPEATS,
+    **changes: Any,
 ) -> RangeResult:
     """Drive a cycle or trip repeatedly from ``soc_start`` until the battery is depleted.
 
@@ -241,12 +325,12 @@ def range_to_depletion(
     ----------
     vehicle, cycle
         As for :func:`evsim.simulate`; ``cycle`` may be a measured trip's file.
-    soc_start : float, optional
-        Start SoC [-]; default the vehicle's full charge, ``battery.soc_full``.
+    options : RunOptions, optional
+        How to run, as for :func:`evsim.simulate` (any field also by keyword). Its
+        ``soc_start`` defaults here to the vehicle's full charge, ``battery.soc_full``;
+        its stop conditions are those of a run to depletion (:func:`depletion_stop`).
     soc_min : float, optional
         Usable minimum SoC [-]; default ``battery.soc_min``.
-    dt_s, aux, aux_power_w, ambient_c, cabin_setpoint_c, hvac
-        As for :func:`evsim.simulate`.
     on_road : bool, default False
         Drive a dynamometer schedule as if on the road: the air density and the tyres
         then follow the ambient temperature.
@@ -258,15 +342,12 @@ def range_to_depletion(
     RangeResult
         The range, the energy used and remaining, and why the run stopped.
     """
-    kw: dict[str, Any] = dict(soc_start=soc_start, soc_min=soc_min, dt_s=dt_s, aux=aux,
-                              aux_power_w=aux_power_w, ambient_c=ambient_c,
-                              cabin_setpoint_c=cabin_setpoint_c, hvac=hvac, on_road=on_road,
-                              max_repeats=max_repeats)
-    prep, one, smin, n = prepare_depletion(vehicle, cycle, **kw)
-    stop = depletion_stop(smin)
+    o = run_options(options, **changes)
+    kw: dict[str, Any] = dict(soc_min=soc_min, on_road=on_road, max_repeats=max_repeats)
+    prep, one, smin, n = prepare_depletion(vehicle, cycle, o, **kw)
     while True:
-        res = execute(prep, stop=stop)
+        res = execute(prep)
         if res.stop_reason != "end_of_schedule" or n >= max_repeats:
             return RangeResult(res, one, smin, n)
         # Not depleted within the schedule: twice as many repeats.
-        prep, _, _, n = prepare_depletion(prep.vehicle, one, repeats=2 * n, **kw)
+        prep, _, _, n = prepare_depletion(prep.vehicle, one, o, repeats=2 * n, **kw)

@@ -62,7 +62,6 @@ import math
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from itertools import pairwise
-from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -71,12 +70,15 @@ from ..core import loop
 from ..errors import EvsimInputError
 from ..io import Trip
 from ..physics.energy import battery_energy_wh
+from ..protocol import PlotPath, finish_plot, given_axes, json_ready, new_figure, plot_target
+from ..simulation import RunOptions
 from ..units import J_PER_WH, WH_PER_J
 from ..vehicle.schema import Vehicle
-from .validation import SimOptions, prepare_trip
+from .validation import prepare_trip
 
 if TYPE_CHECKING:
     import pandas as pd
+    from matplotlib.figure import Figure
 
     from ..simulation import Prepared
 
@@ -309,7 +311,8 @@ def _bin_labels() -> list[str]:
 
 @dataclass
 class OnlineEstimate:
-    """A replayed trip: the three estimates and the truth at each moment.
+    """A replayed trip: the three estimates and the truth at each moment (the result
+    protocol of :mod:`evsim.protocol`).
 
     Attributes
     ----------
@@ -397,10 +400,12 @@ class OnlineEstimate:
         return {name: float(np.mean(np.abs(err[sel]))) if sel.any() else math.nan
                 for name, err in self.errors_pct().items()}
 
+    @property
     def summary(self) -> dict[str, Any]:
-        """The figures of ``evsim estimate --json``."""
+        """The figures of ``evsim estimate --json``, JSON-ready (a bin without a scored
+        moment has a mean |error| of None)."""
         head, bins = self.headline_mae(), self.binned_mae()
-        return {
+        return json_ready({
             "vehicle": self.vehicle,
             "file": self.source,
             "distance_km": self.distance_km,
@@ -414,7 +419,7 @@ class OnlineEstimate:
                                   "mae_pct_by_fraction": bins[name]}
                            for name in ESTIMATORS},
             "choices": dict(self.choices),
-        }
+        })
 
     def to_pandas(self) -> pd.DataFrame:
         """One row per moment, indexed by ``time_s``: elapsed share, truth, estimates,
@@ -431,8 +436,9 @@ class OnlineEstimate:
         df["scored"] = self.scored
         return df.set_index("time_s")
 
-    def format_table(self) -> str:
-        """Plain text: mean absolute error per bin for each estimator and the headline."""
+    def format(self) -> str:
+        """The text ``evsim estimate`` prints: mean absolute error per bin for each
+        estimator and the headline."""
         bins, counts, head = self.binned_mae(), self.bin_counts(), self.headline_mae()
         lines = [f"{self.trip_name} ({self.vehicle}): {self.distance_km:.2f} km, measured "
                  f"{self.measured_battery_energy_wh:.1f} Wh; {self.time_s.size} moments every "
@@ -455,42 +461,57 @@ class OnlineEstimate:
                      "and % errors blow up")
         return "\n".join(lines)
 
-    def plot(self, path: str | Path, fmt: str | None = None) -> None:
+    def plot(self, ax: Any = None, *, path: PlotPath | None = None,
+             fmt: str | None = None) -> Figure:
         """Remaining energy (true and the three estimates) and the absolute % error,
-        against the share of the distance driven."""
-        import matplotlib
+        against the share of the distance driven.
 
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        Parameters
+        ----------
+        ax : matplotlib Axes or sequence of Axes, optional
+            Where to draw: None, a new figure with both panels; one Axes, the remaining
+            energy alone; two Axes, the remaining energy and the errors. A file name in
+            its place is taken as ``path``.
+        path : str or path, optional
+            Where to save the figure; ``fmt`` its format (default: from the extension).
 
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        ax, path = plot_target(ax, path)
+        own = ax is None
+        if own:
+            fig, axes = new_figure(2, 1, figsize=(10, 7), sharex=True)
+        else:
+            axes = given_axes(ax, 2)
+            fig = axes[0].figure
         pct = self.elapsed_fraction * 100.0
-        fig, ax = plt.subplots(2, 1, figsize=(10, 7), sharex=True)
-        ax[0].plot(pct, self.true_remaining_wh / 1e3, color="k", lw=1.6, label="true")
+        axes[0].plot(pct, self.true_remaining_wh / 1e3, color="k", lw=1.6, label="true")
         for name, est in self.estimates().items():
-            ax[0].plot(pct, est / 1e3, lw=1.0, label=name)
-        ax[0].set_ylabel("remaining energy [kWh]")
-        ax[0].legend(loc="upper right")
-        head = self.headline_mae()
-        top = 5.0
-        for name, err in self.errors_pct().items():
-            ax[1].plot(pct, np.abs(err), lw=0.9,
-                       label=f"{name}: {head[name]:.1f} % from 10 %")
-            if self.in_headline.any():
-                top = max(top, 1.2 * float(np.nanmax(np.abs(err[self.in_headline]))))
+            axes[0].plot(pct, est / 1e3, lw=1.0, label=name)
+        axes[0].set_ylabel("remaining energy [kWh]")
+        axes[0].legend(loc="upper right")
+        if len(axes) > 1:
+            head = self.headline_mae()
+            top = 5.0
+            for name, err in self.errors_pct().items():
+                axes[1].plot(pct, np.abs(err), lw=0.9,
+                             label=f"{name}: {head[name]:.1f} % from 10 %")
+                if self.in_headline.any():
+                    top = max(top, 1.2 * float(np.nanmax(np.abs(err[self.in_headline]))))
+            axes[1].set_ylim(0.0, top)
+            axes[1].set_ylabel("|error| [%]")
+            axes[1].legend(loc="upper left")
         lo, hi = HEADLINE_RANGE
-        for a in ax:
+        for a in axes:
             a.axvspan(0.0, 100 * lo, color="0.9", zorder=0)
             a.axvspan(100 * hi, 100.0, color="0.9", zorder=0)
-        ax[1].set_ylim(0.0, top)
-        ax[1].set_ylabel("|error| [%]")
-        ax[1].set_xlabel("share of the trip's distance driven [%]")
-        ax[1].set_xlim(0.0, 100.0)
-        ax[1].legend(loc="upper left")
-        fig.suptitle(f"{self.trip_name} ({self.vehicle}): remaining energy, estimated online "
-                     "(shaded: outside the headline)")
-        fig.tight_layout()
-        fig.savefig(path, dpi=100, format=fmt)
-        plt.close(fig)
+        axes[-1].set_xlabel("share of the trip's distance driven [%]")
+        axes[-1].set_xlim(0.0, 100.0)
+        title = (f"{self.trip_name} ({self.vehicle}): remaining energy, estimated online "
+                 "(shaded: outside the headline)")
+        return finish_plot(fig, axes, own, title, path, fmt, dpi=100)
 
 
 # -------------------------------------------------------------------------------- replay
@@ -547,7 +568,7 @@ def _check_trip(trip: Trip) -> None:
                               field="speed_mps")
 
 
-def replay(vehicle: Vehicle, trip: Trip, opts: SimOptions | None = None,
+def replay(vehicle: Vehicle, trip: Trip, opts: RunOptions | None = None,
            every_s: float = 1.0, *, workers: int = DEFAULT_WORKERS) -> OnlineEstimate:
     """Replay a measured trip and estimate its remaining energy online.
 
@@ -558,7 +579,7 @@ def replay(vehicle: Vehicle, trip: Trip, opts: SimOptions | None = None,
         :func:`evsim.studies.validation.simulate_trip`).
     trip : Trip
         A measured trip with battery power (and, ideally, SoC).
-    opts : SimOptions, optional
+    opts : RunOptions, optional
         How the trip is simulated (time step, conditions); the defaults if None.
     every_s : float, default 1
         Spacing of the moments [s], at least the time step.
@@ -575,7 +596,7 @@ def replay(vehicle: Vehicle, trip: Trip, opts: SimOptions | None = None,
         No measured battery power, no distance, a bad ``every_s``, or no moment to
         score between 10 % and 90 % of the trip.
     """
-    opts = opts or SimOptions()
+    opts = opts or RunOptions()
     _check_trip(trip)
     assert trip.battery_power_w is not None
     prep = prepare_trip(vehicle, trip, opts)

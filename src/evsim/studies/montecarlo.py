@@ -35,7 +35,7 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 import yaml
@@ -45,11 +45,22 @@ from ..core import loop
 from ..cycles import Cycle
 from ..errors import EvsimInputError
 from ..physics.energy import battery_energy_wh
-from ..simulation import AMBIENT_RANGE_C, AuxSpec, Prepared, build_inputs
+from ..protocol import PlotPath, finish_plot, given_axes, json_ready, new_figure, plot_target
+from ..simulation import AMBIENT_RANGE_C, Prepared, RunOptions, build_inputs, run_options
 from ..units import J_PER_WH, M_PER_MI
 from ..vehicle.loading import load_vehicle
 from ..vehicle.schema import Vehicle
-from .depletion import MAX_REPEATS, depletion_stop, prepare_depletion, range_to_depletion
+from .depletion import (
+    MAX_REPEATS,
+    depletion_stop,
+    prepare_depletion,
+    range_lines,
+    range_to_depletion,
+)
+
+if TYPE_CHECKING:
+    import pandas as pd
+    from matplotlib.figure import Figure
 
 #: Uncertain inputs: name -> how the draw applies, added to the nominal input or as a
 #: factor on it.
@@ -270,7 +281,8 @@ class Scenario:
 
 @dataclass
 class RangeDistribution:
-    """Point estimate and Monte Carlo band of a range (:func:`range_uncertainty`)."""
+    """Point estimate and Monte Carlo band of a range (:func:`range_uncertainty`; the
+    result protocol of :mod:`evsim.protocol`)."""
 
     vehicle: str
     cycle: str
@@ -299,12 +311,15 @@ class RangeDistribution:
 
     @property
     def summary(self) -> dict[str, Any]:
+        """The figures of ``evsim range --json``, JSON-ready: the point estimate, the
+        band (``range_km``: point, P10, P50, P90, mean, sd), the distributions, the
+        stop reasons, each input's correlation with the range and the wall time."""
         mi = 1000.0 / M_PER_MI
         p10, p50, p90 = (self.percentile(q) for q in (10, 50, 90))
         cons = np.divide(self.energy_wh, self.range_km, out=np.full_like(self.energy_wh, np.nan),
                          where=self.range_km > 0)
         reasons = {r: self.stop_reasons.count(r) for r in sorted(set(self.stop_reasons))}
-        return {
+        return json_ready({
             "vehicle": self.vehicle,
             "cycle": self.cycle,
             "soc_start": self.soc_start,
@@ -328,7 +343,19 @@ class RangeDistribution:
             "wall_time_s": self.wall_time_s,
             "distributions": self.spec.model_dump(exclude_none=True),
             **self.extras,
-        }
+        })
+
+    def format(self) -> str:
+        """The text ``evsim range`` prints: the point estimate, the band and the wall time."""
+        s = self.summary
+        r = s["range_km"]
+        lines = range_lines(s, s["point"])
+        if s["samples"]:
+            lines.append(f"  Monte Carlo     {s['samples']} samples (seed {s['seed']}): P10 "
+                         f"{r['p10']:.1f}  P50 {r['p50']:.1f}  P90 {r['p90']:.1f} km;  mean "
+                         f"{r['mean']:.1f}, sd {r['sd']:.1f} km")
+        lines.append(f"  wall time       {s['wall_time_s']:.2f} s, threads: {s['workers']}")
+        return "\n".join(lines)
 
     def sensitivity(self) -> dict[str, float | None]:
         """Correlation of each input's draws with the sampled range [-] (None for an
@@ -339,22 +366,33 @@ class RangeDistribution:
             out[name] = float(np.corrcoef(x, self.range_km)[0, 1]) if ok else None
         return out
 
-    def plot(self, path: str | Path | None = None, *, fmt: str | None = None) -> Any:
+    def plot(self, ax: Any = None, *, path: PlotPath | None = None,
+             fmt: str | None = None) -> Figure:
         """Histogram of the sampled ranges with the point estimate and P10/P50/P90, and
         the correlation of each input with the range.
+
+        Parameters
+        ----------
+        ax : matplotlib Axes or sequence of Axes, optional
+            Where to draw: None, a new figure with both panels; one Axes, the histogram
+            alone; two Axes, the histogram and the correlations. A file name in its
+            place is taken as ``path``.
+        path : str or path, optional
+            Where to save the figure; ``fmt`` its format (default: from the extension).
 
         Returns
         -------
         matplotlib.figure.Figure
         """
-        import matplotlib
-
-        if path is not None:
-            matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        fig, (a0, a1) = plt.subplots(1, 2, figsize=(11, 4.2),
-                                     gridspec_kw={"width_ratios": [1.6, 1.0]})
+        ax, path = plot_target(ax, path)
+        own = ax is None
+        if own:
+            fig, axes = new_figure(1, 2, figsize=(11, 4.2),
+                                   gridspec_kw={"width_ratios": [1.6, 1.0]})
+        else:
+            axes = given_axes(ax, 2)
+            fig = axes[0].figure
+        a0 = axes[0]
         if self.range_km.size:
             a0.hist(self.range_km, bins=min(40, max(5, self.range_km.size // 10)),
                     color="0.75", edgecolor="0.4")
@@ -364,22 +402,20 @@ class RangeDistribution:
         a0.set_xlabel("range [km]")
         a0.set_ylabel("samples")
         a0.legend(loc="upper left", fontsize=8)
-        sens = self.sensitivity()
-        names = list(sens)
-        a1.barh(names, [sens[n] or 0.0 for n in names], color="C0")
-        a1.axvline(0.0, color="k", lw=0.5)
-        a1.set_xlim(-1.0, 1.0)
-        a1.set_xlabel("correlation with range [-]")
-        fig.suptitle(f"{self.vehicle} on {self.cycle} to depletion: {self.range_km.size} "
-                     "samples")
-        fig.tight_layout()
-        if path is not None:
-            fig.savefig(path, dpi=110, format=fmt)
-            plt.close(fig)
-        return fig
+        if len(axes) > 1:
+            a1 = axes[1]
+            sens = self.sensitivity()
+            names = list(sens)
+            a1.barh(names, [sens[n] or 0.0 for n in names], color="C0")
+            a1.axvline(0.0, color="k", lw=0.5)
+            a1.set_xlim(-1.0, 1.0)
+            a1.set_xlabel("correlation with range [-]")
+        title = f"{self.vehicle} on {self.cycle} to depletion: {self.range_km.size} samples"
+        return finish_plot(fig, list(axes), own, title, path, fmt, dpi=110)
 
-    def to_pandas(self) -> Any:
-        """One row per sample: the perturbations drawn, the range and the energy."""
+    def to_pandas(self) -> pd.DataFrame:
+        """One row per sample: the perturbations drawn (a column per input of
+        :data:`INPUTS`), ``range_km``, ``battery_energy_wh`` and ``stop_reason``."""
         import pandas as pd
 
         df = pd.DataFrame({k: v for k, v in self.samples.items()})
@@ -392,17 +428,13 @@ class RangeDistribution:
 def range_uncertainty(
     vehicle: Vehicle | str,
     cycle: Cycle | str,
+    options: RunOptions | None = None,
     *,
     samples: int = 1000,
     seed: int | None = None,
     spec: UncertaintySpec | None = None,
-    soc_start: float | None = None,
-    dt_s: float = RANGE_DT_S,
-    aux: AuxSpec = None,
-    aux_power_w: float = 0.0,
-    ambient_c: float | None = None,
-    cabin_setpoint_c: float | None = None,
     workers: int | None = None,
+    **changes: Any,
 ) -> RangeDistribution:
     """Range to depletion with a Monte Carlo band (module docstring).
 
@@ -411,18 +443,16 @@ def range_uncertainty(
     vehicle, cycle
         As for :func:`evsim.studies.depletion.range_to_depletion` (the cycle is driven on the
         road).
+    options : RunOptions, optional
+        The nominal run (any field also by keyword): start SoC, auxiliaries, cabin set
+        point, the ambient (default the vehicle's ``environment.ambient_c``) and the
+        time step (default :data:`RANGE_DT_S`).
     samples : int, default 1000
         Monte Carlo samples (0: the point estimate alone).
     seed : int, optional
         Seed of the random generator (numpy PCG64), for a reproducible band.
     spec : UncertaintySpec, optional
         The distributions; default :func:`load_uncertainty`.
-    soc_start, aux, aux_power_w, cabin_setpoint_c
-        The nominal run.
-    ambient_c : float, optional
-        Nominal ambient [degC]; default the vehicle's ``environment.ambient_c``.
-    dt_s : float
-        Time step [s].
     workers : int, optional
         Threads running samples (default: the CPU count); the compiled loop runs
         without the interpreter lock.
@@ -430,22 +460,22 @@ def range_uncertainty(
     t0 = time.perf_counter()
     if not (isinstance(samples, int) and 0 <= samples <= 1_000_000):
         raise EvsimInputError("must be an integer in 0..1000000", field="samples", value=samples)
+    o = run_options(options or RunOptions(dt_s=RANGE_DT_S), **changes)
     v = load_vehicle(vehicle) if not isinstance(vehicle, Vehicle) else vehicle
     spec = load_uncertainty() if spec is None else spec
-    amb = float(v.environment.ambient_c if ambient_c is None else ambient_c)
-    det = range_to_depletion(v, cycle, soc_start=soc_start, dt_s=dt_s, aux=aux,
-                             aux_power_w=aux_power_w, ambient_c=amb,
-                             cabin_setpoint_c=cabin_setpoint_c, on_road=True)
+    amb = float(v.environment.ambient_c if o.ambient_c is None else o.ambient_c)
+    o = o.replace(ambient_c=amb)
+    det = range_to_depletion(v, cycle, o, on_road=True)
     one, smin = det.cycle, det.soc_min
     # Repeats: what the point estimate needed, with room for the samples' spread (a
     # sample that needs more is run again with twice as many).
     passes = det.distance_km / max(one.distance_km, 1e-9)
     reps = int(min(max(math.ceil(1.3 * passes) + 1, 2), MAX_REPEATS))
-    prep, _, _, _ = prepare_depletion(v, one, soc_start=det.soc_start, soc_min=smin, dt_s=dt_s,
-                                   aux=aux, aux_power_w=aux_power_w, ambient_c=amb,
-                                   cabin_setpoint_c=cabin_setpoint_c, repeats=reps)
-    sc = Scenario(v, one, prep.soc_start, smin, prep.dt_s, float(aux_power_w), amb,
-                  cabin_setpoint_c, reps, prep)
+    prep, _, _, _ = prepare_depletion(v, one, o.replace(soc_start=det.soc_start), soc_min=smin,
+                                      repeats=reps)
+    setpoint = None if o.hvac == "off" else o.cabin_setpoint_c
+    sc = Scenario(v, one, prep.soc_start, smin, prep.dt_s, float(o.aux_power_w), amb,
+                  setpoint, reps, prep)
     rng = np.random.default_rng(seed)
     draws = {n: getattr(spec, n).sample(rng, samples) for n in INPUTS}
     rows = [{n: float(draws[n][i]) for n in INPUTS} for i in range(samples)]
@@ -478,7 +508,7 @@ def range_uncertainty(
         range_km=np.array([r[0] for r in done]), energy_wh=np.array([r[1] for r in done]),
         stop_reasons=[r[3] for r in done], spec=spec, seed=seed,
         wall_time_s=time.perf_counter() - t0,
-        extras={"ambient_c": det.summary["ambient_c"], "aux_extra_power_w": float(aux_power_w),
-                "aux_devices": list(prep.devices), "cabin_setpoint_c": cabin_setpoint_c,
+        extras={"ambient_c": det.summary["ambient_c"], "aux_extra_power_w": float(o.aux_power_w),
+                "aux_devices": list(prep.devices), "cabin_setpoint_c": setpoint,
                 "workers": n_workers})
 

@@ -9,6 +9,9 @@ battery energy is then compared with the measured one,
 
 The error is ``100 * (E_sim - E_meas) / |E_meas|`` [%]: positive when the model
 uses more energy than the car did.
+
+One file's outcome is a :class:`Comparison`, a batch of files (``evsim validate``) a
+:class:`ValidationResult`; both follow the result protocol of :mod:`evsim.protocol`.
 """
 
 from __future__ import annotations
@@ -16,46 +19,27 @@ from __future__ import annotations
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..errors import EvsimInputError
 from ..io import Trip, read_trip
+from ..protocol import PlotPath, finish_plot, given_axes, json_ready, new_figure, plot_target
 from ..results import Result
-from ..simulation import Prepared, execute, prepare
+from ..simulation import Prepared, RunOptions, execute, prepare
 from ..units import J_PER_WH, MPS_TO_KMH
 from ..vehicle.schema import Vehicle
 
-
-@dataclass
-class SimOptions:
-    """How a measured trip is simulated (the options ``evsim validate`` passes on).
-
-    Attributes
-    ----------
-    dt_s : float
-        Time step [s].
-    ambient_c : float or None
-        Ambient temperature [degC] for files without one.
-    cabin_setpoint_c : float or None
-        Cabin set point [degC]: the climate-control model on.
-    hvac : {"auto", "off"}
-        ``"off"``: no modelled climate control.
-    phases : list of int or None
-        D3 test phases to keep.
-    """
-
-    dt_s: float = 0.1
-    ambient_c: float | None = None
-    cabin_setpoint_c: float | None = None
-    hvac: str = "auto"
-    phases: list[int] | None = None
+if TYPE_CHECKING:
+    import pandas as pd
+    from matplotlib.figure import Figure
 
 
 @dataclass
 class Comparison:
-    """One measured file against its simulation."""
+    """One measured file against its simulation (the result protocol of
+    :mod:`evsim.protocol`)."""
 
     trip: Trip
     result: Result
@@ -110,38 +94,92 @@ class Comparison:
             "max_speed_error_kmh": float(np.max(np.abs(r.speed_error_kmh))),
         }
 
-    def plot(self, path: str | Path, fmt: str | None = None) -> None:
-        """Overlay of measured and simulated speed, battery power and SoC."""
-        import matplotlib
+    @property
+    def summary(self) -> dict[str, Any]:
+        """:meth:`row`, JSON-ready (an infinite error, against a zero measured energy,
+        is None)."""
+        return json_ready(self.row())
 
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+    def to_pandas(self) -> pd.DataFrame:
+        """Measured against simulated, one row per simulation step, indexed by ``time_s``:
+        ``speed_kmh_measured``, ``speed_kmh_simulated``, ``battery_power_w_measured``,
+        ``battery_power_w_simulated``, ``soc_measured`` and ``soc_simulated``. The
+        measured channels are interpolated onto the simulation's time grid; NaN where
+        the file has none."""
+        import pandas as pd
 
         t, r = self.trip, self.result
-        fig, ax = plt.subplots(3, 1, figsize=(11, 8), sharex=True)
-        ax[0].plot(t.time_s, t.speed_mps * MPS_TO_KMH, lw=0.9, label="measured")
-        ax[0].plot(r.time_s, r.channel("speed_mps") * MPS_TO_KMH, lw=0.9, ls="--",
-                   label="simulated")
-        ax[0].set_ylabel("speed [km/h]")
-        ax[0].legend(loc="upper right")
-        if t.battery_power_w is not None:
-            ax[1].plot(t.time_s, t.battery_power_w / 1e3, lw=0.6, label="measured")
-        ax[1].plot(r.time_s, r.channel("battery_power_w") / 1e3, lw=0.6, alpha=0.8,
-                   label="simulated")
-        ax[1].axhline(0.0, color="k", lw=0.4)
-        ax[1].set_ylabel("battery power [kW]")
-        ax[1].legend(loc="upper right")
-        if t.soc is not None:
-            ax[2].plot(t.time_s, t.soc * 100.0, lw=0.9, label="measured (BMS)")
-        ax[2].plot(r.time_s, r.channel("soc") * 100.0, lw=0.9, ls="--", label="simulated")
-        ax[2].set_ylabel("SoC [%]")
-        ax[2].set_xlabel("time [s]")
-        ax[2].legend(loc="upper right")
-        fig.suptitle(f"{t.name} ({r.vehicle.name}): measured {self.measured_wh:.0f} Wh, "
-                     f"simulated {self.simulated_wh:.0f} Wh ({self.error_pct:+.1f} %)")
-        fig.tight_layout()
-        fig.savefig(path, dpi=100, format=fmt)
-        plt.close(fig)
+        ts = r.time_s
+
+        def measured(values: np.ndarray | None, scale: float = 1.0) -> np.ndarray:
+            if values is None:
+                return np.full(ts.size, np.nan)
+            return np.interp(ts, t.time_s, np.asarray(values, dtype=np.float64)) * scale
+
+        df = pd.DataFrame({
+            "time_s": ts,
+            "speed_kmh_measured": measured(t.speed_mps, MPS_TO_KMH),
+            "speed_kmh_simulated": r.channel("speed_mps") * MPS_TO_KMH,
+            "battery_power_w_measured": measured(t.battery_power_w),
+            "battery_power_w_simulated": r.channel("battery_power_w"),
+            "soc_measured": measured(t.soc),
+            "soc_simulated": r.channel("soc"),
+        })
+        return df.set_index("time_s")
+
+    def format(self) -> str:
+        """This file's line of the ``evsim validate`` table, with its header and summary."""
+        return _table([self])
+
+    def plot(self, ax: Any = None, *, path: PlotPath | None = None,
+             fmt: str | None = None) -> Figure:
+        """Overlay of measured and simulated speed, battery power and SoC.
+
+        Parameters
+        ----------
+        ax : matplotlib Axes or sequence of Axes, optional
+            Where to draw: None, a new figure with the three panels; one Axes, the
+            speed panel alone; a sequence of up to three Axes, the speed, battery power
+            and SoC panels in that order. A file name in its place is taken as ``path``.
+        path : str or path, optional
+            Where to save the figure; ``fmt`` its format (default: from the extension).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        ax, path = plot_target(ax, path)
+        own = ax is None
+        if own:
+            fig, axes = new_figure(3, 1, figsize=(11, 8), sharex=True)
+        else:
+            axes = given_axes(ax, 3)
+            fig = axes[0].figure
+        t, r = self.trip, self.result
+        axes[0].plot(t.time_s, t.speed_mps * MPS_TO_KMH, lw=0.9, label="measured")
+        axes[0].plot(r.time_s, r.channel("speed_mps") * MPS_TO_KMH, lw=0.9, ls="--",
+                     label="simulated")
+        axes[0].set_ylabel("speed [km/h]")
+        axes[0].legend(loc="upper right")
+        if len(axes) > 1:
+            if t.battery_power_w is not None:
+                axes[1].plot(t.time_s, t.battery_power_w / 1e3, lw=0.6, label="measured")
+            axes[1].plot(r.time_s, r.channel("battery_power_w") / 1e3, lw=0.6, alpha=0.8,
+                         label="simulated")
+            axes[1].axhline(0.0, color="k", lw=0.4)
+            axes[1].set_ylabel("battery power [kW]")
+            axes[1].legend(loc="upper right")
+        if len(axes) > 2:
+            if t.soc is not None:
+                axes[2].plot(t.time_s, t.soc * 100.0, lw=0.9, label="measured (BMS)")
+            axes[2].plot(r.time_s, r.channel("soc") * 100.0, lw=0.9, ls="--",
+                         label="simulated")
+            axes[2].set_ylabel("SoC [%]")
+            axes[2].legend(loc="upper right")
+        axes[-1].set_xlabel("time [s]")
+        title = (f"{t.name} ({r.vehicle.name}): measured {self.measured_wh:.0f} Wh, "
+                 f"simulated {self.simulated_wh:.0f} Wh ({self.error_pct:+.1f} %)")
+        return finish_plot(fig, axes, own, title, path, fmt, dpi=100)
 
 
 def load_trips(files: Iterable[str | Path], phases: Sequence[int] | None = None) -> list[Trip]:
@@ -166,18 +204,16 @@ def trip_vehicle(vehicle: Vehicle, trip: Trip) -> Vehicle:
     return vehicle
 
 
-def prepare_trip(vehicle: Vehicle, trip: Trip, opts: SimOptions) -> Prepared:
+def prepare_trip(vehicle: Vehicle, trip: Trip, opts: RunOptions | None = None) -> Prepared:
     """The run of :func:`simulate_trip`, prepared (:func:`evsim.simulation.prepare`) but
-    not executed."""
-    soc0 = None
+    not executed. A trip with a measured SoC starts from it."""
+    o = opts or RunOptions()
     if trip.soc is not None:
-        soc0 = float(np.clip(trip.soc[0], 0.0, 1.0))
-    return prepare(trip_vehicle(vehicle, trip), trip.to_cycle(), dt_s=opts.dt_s,
-                   soc_start=soc0, ambient_c=opts.ambient_c,
-                   cabin_setpoint_c=opts.cabin_setpoint_c, hvac=opts.hvac)
+        o = o.replace(soc_start=float(np.clip(trip.soc[0], 0.0, 1.0)))
+    return prepare(trip_vehicle(vehicle, trip), trip.to_cycle(), o)
 
 
-def simulate_trip(vehicle: Vehicle, trip: Trip, opts: SimOptions) -> Result:
+def simulate_trip(vehicle: Vehicle, trip: Trip, opts: RunOptions | None = None) -> Result:
     """Simulate a measured trip: its speed, grade, ambient and measured extra load, from
     its measured initial state of charge (measured climate power: see
     :func:`evsim.simulate`), with any extra payload its notes state
@@ -185,7 +221,8 @@ def simulate_trip(vehicle: Vehicle, trip: Trip, opts: SimOptions) -> Result:
     return execute(prepare_trip(vehicle, trip, opts))
 
 
-def compare(vehicle: Vehicle, trips: Iterable[Trip], opts: SimOptions) -> list[Comparison]:
+def compare(vehicle: Vehicle, trips: Iterable[Trip],
+            opts: RunOptions | None = None) -> list[Comparison]:
     """Simulate every trip and pair it with its measurement."""
     return [Comparison(t, simulate_trip(vehicle, t, opts)) for t in trips]
 
@@ -217,7 +254,89 @@ def summarise(comparisons: Sequence[Comparison]) -> dict[str, Any]:
     return stats
 
 
-def format_table(comparisons: Sequence[Comparison], title: str = "") -> str:
+@dataclass
+class ValidationResult:
+    """A validation of several measured files (``evsim validate``), following the result
+    protocol of :mod:`evsim.protocol`.
+
+    Attributes
+    ----------
+    vehicle : str
+        The vehicle's name.
+    comparisons : list of Comparison
+        One per file, in the order given.
+    title : str or None
+        The first line of :meth:`format`; None: ``"<vehicle>: simulated against
+        measured battery energy"``, ``""``: no title line.
+    """
+
+    vehicle: str
+    comparisons: list[Comparison]
+    title: str | None = None
+
+    @property
+    def summary(self) -> dict[str, Any]:
+        """The figures of ``evsim validate --json``: ``vehicle``, ``files`` (each file's
+        :meth:`Comparison.row`) and ``summary`` (:func:`summarise`), JSON-ready."""
+        return json_ready({"vehicle": self.vehicle,
+                           "files": [c.row() for c in self.comparisons],
+                           "summary": summarise(self.comparisons)})
+
+    def to_pandas(self) -> pd.DataFrame:
+        """One row per file, the columns of :meth:`Comparison.row` (``file``, ``name``,
+        ``distance_km``, ``measured_battery_energy_wh``, ``simulated_battery_energy_wh``,
+        ``error_pct``, ...)."""
+        import pandas as pd
+
+        return pd.DataFrame([c.row() for c in self.comparisons])
+
+    def format(self) -> str:
+        """The table ``evsim validate`` prints: a line per file, then the summary."""
+        title = (f"{self.vehicle}: simulated against measured battery energy"
+                 if self.title is None else self.title)
+        return _table(self.comparisons, title)
+
+    def plot(self, ax: Any = None, *, path: PlotPath | None = None,
+             fmt: str | None = None) -> Figure:
+        """Measured and simulated battery energy per file, as bars, with the error in %.
+
+        Parameters
+        ----------
+        ax : matplotlib Axes, optional
+            Where to draw; None: a new figure. A file name in its place is taken as
+            ``path``.
+        path : str or path, optional
+            Where to save the figure; ``fmt`` its format (default: from the extension).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        ax, path = plot_target(ax, path)
+        own = ax is None
+        n = len(self.comparisons)
+        if own:
+            fig, a = new_figure(figsize=(max(6.0, 1.2 * n + 3.0), 4.5))
+        else:
+            a = given_axes(ax, 1)[0]
+            fig = a.figure
+        x = np.arange(n)
+        meas = [c.measured_wh for c in self.comparisons]
+        sim = [c.simulated_wh for c in self.comparisons]
+        a.bar(x - 0.2, meas, 0.4, label="measured")
+        a.bar(x + 0.2, sim, 0.4, label="simulated")
+        for i, c in enumerate(self.comparisons):
+            a.annotate(f"{c.error_pct:+.1f} %", (x[i] + 0.2, max(sim[i], 0.0)),
+                       ha="center", va="bottom", fontsize=8)
+        a.set_xticks(x, [c.trip.name for c in self.comparisons], rotation=30, ha="right")
+        a.axhline(0.0, color="k", lw=0.5)
+        a.set_ylabel("battery energy [Wh]")
+        a.legend(loc="upper left")
+        return finish_plot(fig, [a], own, f"{self.vehicle}: measured against simulated",
+                           path, fmt, dpi=100)
+
+
+def _table(comparisons: Sequence[Comparison], title: str = "") -> str:
     """A plain-text table of the comparisons and their summary."""
     lines = [title] if title else []
     lines.append(f"{'file':<28s}{'km':>8s}{'meas Wh':>10s}{'sim Wh':>10s}{'meas Wh/km':>12s}"
@@ -227,7 +346,8 @@ def format_table(comparisons: Sequence[Comparison], title: str = "") -> str:
         name = c.trip.name + (f" [{','.join(map(str, r['phases']))}]" if r["phases"] else "")
         per_km = (f"{r['measured_wh_per_km']:>12.1f}{r['simulated_wh_per_km']:>11.1f}"
                   if r["distance_km"] > 0 else f"{'-':>12s}{'-':>11s}")
-        lines.append(f"{name[:27]:<28s}{r['distance_km']:>8.2f}{r['measured_battery_energy_wh']:>10.1f}"
+        lines.append(f"{name[:27]:<28s}{r['distance_km']:>8.2f}"
+                     f"{r['measured_battery_energy_wh']:>10.1f}"
                      f"{r['simulated_battery_energy_wh']:>10.1f}{per_km}{r['error_pct']:>+9.2f}")
     s = summarise(comparisons)
     if s["n"]:

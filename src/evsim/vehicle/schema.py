@@ -9,6 +9,7 @@ validates again; :meth:`Vehicle.compile` hands the vehicle to
 
 from __future__ import annotations
 
+import functools
 import itertools
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any, Literal
@@ -231,6 +232,14 @@ class Charger(_Section):
         return float(charger_efficiency(ambient_c, t, e))
 
 
+@functools.lru_cache(maxsize=512)
+def _resolve(base_dir: Path, relpath: str) -> Path:
+    """``relpath`` against ``base_dir``, symbolic links resolved (remembered: a vehicle is
+    compiled for every run, and resolving costs a system call per path component)."""
+    p = Path(relpath)
+    return p if p.is_absolute() else (base_dir / p).resolve()
+
+
 class Vehicle(_Section):
     """A complete, validated vehicle parameter set."""
 
@@ -262,8 +271,7 @@ class Vehicle(_Section):
 
     def resolve(self, relpath: str) -> Path:
         """Resolve a component path given in the vehicle file, relative to that file."""
-        p = Path(relpath)
-        return p if p.is_absolute() else (self._base_dir / p).resolve()
+        return _resolve(self._base_dir, relpath)
 
     def aux_devices_power_w(self, names: list[str]) -> float:
         """Sum of the Table 3 powers of the named devices, P_Ac of eq 12 [W]."""

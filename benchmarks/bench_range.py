@@ -43,15 +43,19 @@ def main() -> None:
     print(f"CPUs: {os.cpu_count()}")
     for dt in (0.2, 0.1):
         t, r = _timed(lambda dt=dt: range_to_depletion(BEV, "udds", dt_s=dt), 5)
-        print(f"UDDS to depletion, dt {dt} s: {1e3 * t:7.1f} ms median of 5 "
-              f"({r.distance_km:.1f} km, {r.result.time_s.size} steps)")
+        print(
+            f"UDDS to depletion, dt {dt} s: {1e3 * t:7.1f} ms median of 5 "
+            f"({r.distance_km:.1f} km, {r.result.time_s.size} steps)"
+        )
     t0 = time.perf_counter()
     rd = range_uncertainty(BEV, "udds", samples=args.samples, seed=1, workers=args.workers)
     wall = time.perf_counter() - t0
     s = rd.summary["range_km"]
-    print(f"evsim range --cycle udds --samples {args.samples}: {wall:.2f} s wall "
-          f"({rd.summary['workers']} threads); point {s['point']:.1f} km, "
-          f"P10/P50/P90 {s['p10']:.1f}/{s['p50']:.1f}/{s['p90']:.1f} km")
+    print(
+        f"evsim range --cycle udds --samples {args.samples}: {wall:.2f} s wall "
+        f"({rd.summary['workers']} threads); point {s['point']:.1f} km, "
+        f"P10/P50/P90 {s['p10']:.1f}/{s['p50']:.1f}/{s['p90']:.1f} km"
+    )
     t, _ = _timed(lambda: label(BEV), 3)
     print(f"evsim label: {t:.2f} s median of 3")
 

@@ -41,7 +41,8 @@ def _cache_state() -> dict[str, int]:
     """Modification times of numba's cache files for the evsim package."""
     root = Path(evsim.__file__).parent
     return {str(p): p.stat().st_mtime_ns for p in root.rglob("*.nbi")} | {
-        str(p): p.stat().st_mtime_ns for p in root.rglob("*.nbc")}
+        str(p): p.stat().st_mtime_ns for p in root.rglob("*.nbc")
+    }
 
 
 def _timed(fn: Callable[[], object], repeat: int) -> list[float]:
@@ -68,17 +69,21 @@ def bench_in_process(repeat: int) -> tuple[list[float], int]:
         times.append(time.perf_counter() - t0)
     t = c.resample(0.1)[0]
     print(f"in-process UDDS, dt 0.1 s ({t.size} steps), {repeat} runs:")
-    print(f"  evsim.simulate   median {1e3 * statistics.median(times):7.2f} ms   "
-          f"min {1e3 * min(times):7.2f} ms   (full record)")
+    print(
+        f"  evsim.simulate   median {1e3 * statistics.median(times):7.2f} ms   "
+        f"min {1e3 * min(times):7.2f} ms   (full record)"
+    )
     from evsim.core import loop
     from evsim.simulation import prepare
 
     prep = prepare(v, c)
     out, totals = loop.allocate(t.size, "summary")
     ltimes = _timed(lambda: prep.run(out, totals), repeat)
-    print(f"  loop only        median {1e3 * statistics.median(ltimes):7.2f} ms   "
-          f"min {1e3 * min(ltimes):7.2f} ms   "
-          f"({1e9 * min(ltimes) / t.size:.0f} ns/step at best)")
+    print(
+        f"  loop only        median {1e3 * statistics.median(ltimes):7.2f} ms   "
+        f"min {1e3 * min(ltimes):7.2f} ms   "
+        f"({1e9 * min(ltimes) / t.size:.0f} ns/step at best)"
+    )
     return times, t.size
 
 
@@ -87,8 +92,10 @@ def bench_summary_only(repeat: int) -> list[float]:
     v = evsim.load_vehicle("bmw-i3-2014-rex")
     c = evsim.load_cycle("udds")
     times = _timed(lambda: evsim.simulate(v, c, dt_s=0.1, record="summary"), repeat)
-    print(f"  summary only     median {1e3 * statistics.median(times):7.2f} ms   "
-          f"min {1e3 * min(times):7.2f} ms   (record=\"summary\", target <= 1.5 ms)")
+    print(
+        f"  summary only     median {1e3 * statistics.median(times):7.2f} ms   "
+        f'min {1e3 * min(times):7.2f} ms   (record="summary", target <= 1.5 ms)'
+    )
     return times
 
 
@@ -105,15 +112,18 @@ def _fastsim_vehicle_file(fsim: Any) -> str:
     return sorted(hits)[0]
 
 
-def bench_fastsim(repeat: int, evsim_times: list[float], evsim_steps: int,
-                  summary_times: list[float]) -> None:
+def bench_fastsim(
+    repeat: int, evsim_times: list[float], evsim_steps: int, summary_times: list[float]
+) -> None:
     """Time FASTSim 3.1 on the UDDS beside ``evsim_times`` (full-record evsim runs of
     ``evsim_steps`` steps) and ``summary_times`` (the same, summary only)."""
     try:
         import fastsim as fsim
     except ImportError:
-        print("FASTSim comparison skipped: the `fastsim` package is not installed "
-              "(pip install -e .[bench])")
+        print(
+            "FASTSim comparison skipped: the `fastsim` package is not installed "
+            "(pip install -e .[bench])"
+        )
         return
     veh_file = _fastsim_vehicle_file(fsim)
     veh = fsim.Vehicle.from_resource(veh_file)
@@ -140,20 +150,30 @@ def bench_fastsim(repeat: int, evsim_times: list[float], evsim_steps: int,
     n = cyc.len()
     fs_med, fs_min = statistics.median(times), min(times)
     ev_med, ev_min = statistics.median(evsim_times), min(evsim_times)
-    print(f"FASTSim {fsim.__version__} UDDS, dt 1 s ({n} steps), {repeat} runs after a warm-up, "
-          f"vehicle {veh_file!r}:")
+    print(
+        f"FASTSim {fsim.__version__} UDDS, dt 1 s ({n} steps), {repeat} runs after a warm-up, "
+        f"vehicle {veh_file!r}:"
+    )
     print("  (timed: SimDrive(vehicle, cycle) + run(), save_interval None; vehicle and cycle")
     print("   files read once before timing; the file's cabin, HVAC and battery thermal")
     print("   models run as shipped)")
-    print(f"  FASTSim          median {1e3 * fs_med:7.2f} ms   min {1e3 * fs_min:7.2f} ms   "
-          f"({1e9 * fs_med / n:.0f} ns/step)")
-    print(f"  FASTSim run()    median {1e3 * statistics.median(run_only):7.2f} ms   "
-          f"min {1e3 * min(run_only):7.2f} ms   (SimDrive built outside the timer)")
-    print(f"  evsim / FASTSim  median {ev_med / fs_med:.3f}   min {ev_min / fs_min:.3f}   "
-          f"(evsim.simulate full record, dt 0.1 s: {evsim_steps / n:.1f}x the steps)")
+    print(
+        f"  FASTSim          median {1e3 * fs_med:7.2f} ms   min {1e3 * fs_min:7.2f} ms   "
+        f"({1e9 * fs_med / n:.0f} ns/step)"
+    )
+    print(
+        f"  FASTSim run()    median {1e3 * statistics.median(run_only):7.2f} ms   "
+        f"min {1e3 * min(run_only):7.2f} ms   (SimDrive built outside the timer)"
+    )
+    print(
+        f"  evsim / FASTSim  median {ev_med / fs_med:.3f}   min {ev_min / fs_min:.3f}   "
+        f"(evsim.simulate full record, dt 0.1 s: {evsim_steps / n:.1f}x the steps)"
+    )
     sm_med, sm_min = statistics.median(summary_times), min(summary_times)
-    print(f"  evsim / FASTSim  median {sm_med / fs_med:.3f}   min {sm_min / fs_min:.3f}   "
-          f"(record=\"summary\", target <= 0.1)")
+    print(
+        f"  evsim / FASTSim  median {sm_med / fs_med:.3f}   min {sm_min / fs_min:.3f}   "
+        f'(record="summary", target <= 0.1)'
+    )
 
 
 def bench_cli(repeat: int) -> None:
@@ -171,10 +191,14 @@ def bench_cli(repeat: int) -> None:
     recompiled = before != after
     print("CLI `evsim run --cycle udds --json`, wall time with process start:")
     print(f"  first call       {first:7.2f} s")
-    print(f"  warm calls       median {statistics.median(warm):7.2f} s   max {max(warm):7.2f} s"
-          f"   (target <= 0.8 s)")
-    print(f"  numba cache files changed by the warm calls: {'YES' if recompiled else 'no'} "
-          f"({len(after)} cache files)")
+    print(
+        f"  warm calls       median {statistics.median(warm):7.2f} s   max {max(warm):7.2f} s"
+        f"   (target <= 0.8 s)"
+    )
+    print(
+        f"  numba cache files changed by the warm calls: {'YES' if recompiled else 'no'} "
+        f"({len(after)} cache files)"
+    )
 
 
 def main() -> None:

@@ -18,8 +18,10 @@ from evsim.simulation import RunOptions
 from evsim.studies.validation import simulate_trip
 
 ROOT = Path(__file__).resolve().parents[1] / "data" / "measured"
-FILES = [ROOT / "tum_bmw_i3_trips" / "TripA06.csv.gz",
-         ROOT / "anl_d3_bmw_i3_2014" / "61505014 Test Data.txt.gz"]
+FILES = [
+    ROOT / "tum_bmw_i3_trips" / "TripA06.csv.gz",
+    ROOT / "anl_d3_bmw_i3_2014" / "61505014 Test Data.txt.gz",
+]
 
 
 def main(repeat: int = 5) -> None:
@@ -39,9 +41,11 @@ def main(repeat: int = 5) -> None:
             t_read.append(t1 - t0)
             t_sim.append(t2 - t1)
         steps = int(trip.duration_s / opts.dt_s) + 1
-        print(f"{f.name}: {trip.duration_s:.0f} s, {steps} steps; read median "
-              f"{1e3 * statistics.median(t_read):.1f} ms, simulate median "
-              f"{1e3 * statistics.median(t_sim):.1f} ms")
+        print(
+            f"{f.name}: {trip.duration_s:.0f} s, {steps} steps; read median "
+            f"{1e3 * statistics.median(t_read):.1f} ms, simulate median "
+            f"{1e3 * statistics.median(t_sim):.1f} ms"
+        )
 
 
 if __name__ == "__main__":

@@ -33,15 +33,23 @@ BEV_PRESET = "bmw-i3-2014-bev"
 SUBPROCESS_TIMEOUT_S = 300
 
 
-def _run_evsim(*args: str, cwd: Path | str | None = None,
-              exe: list[str] | None = None) -> subprocess.CompletedProcess[str]:
+def _run_evsim(
+    *args: str, cwd: Path | str | None = None, exe: list[str] | None = None
+) -> subprocess.CompletedProcess[str]:
     """Run the evsim command line as a user would, in a fresh interpreter."""
     cmd = (exe or [sys.executable, "-m", "evsim"]) + [str(a) for a in args]
     env = dict(os.environ)
     env.pop("PYTHONWARNINGS", None)
     env["MPLBACKEND"] = "Agg"
-    return subprocess.run(cmd, cwd=cwd, capture_output=True, text=True,
-                          timeout=SUBPROCESS_TIMEOUT_S, env=env, check=False)
+    return subprocess.run(
+        cmd,
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        timeout=SUBPROCESS_TIMEOUT_S,
+        env=env,
+        check=False,
+    )
 
 
 def _console_script() -> str | None:
@@ -134,9 +142,13 @@ def _rex_data() -> dict[str, Any]:
     A copy written anywhere (tmp_path) then loads and compiles like the preset.
     """
     data = yaml.safe_load((PRESET_DIR / f"{REX_PRESET}.yaml").read_text(encoding="utf-8"))
-    for section, key in (("motor", "efficiency_map"), ("motor", "inverter_efficiency_map"),
-                         ("motor", "no_load_loss_table"), ("battery", "cell_table"),
-                         ("battery", "resistance_temperature_table")):
+    for section, key in (
+        ("motor", "efficiency_map"),
+        ("motor", "inverter_efficiency_map"),
+        ("motor", "no_load_loss_table"),
+        ("battery", "cell_table"),
+        ("battery", "resistance_temperature_table"),
+    ):
         data[section][key] = str((PRESET_DIR / data[section][key]).resolve())
     return data
 
@@ -151,8 +163,9 @@ def write_vehicle(tmp_path: Path) -> Callable[..., Path]:
 
     def _write(name: str, data: Any = None, *, text: str | None = None) -> Path:
         p = tmp_path / name
-        p.write_text(text if text is not None else yaml.safe_dump(data, sort_keys=False),
-                     encoding="utf-8")
+        p.write_text(
+            text if text is not None else yaml.safe_dump(data, sort_keys=False), encoding="utf-8"
+        )
         return p
 
     return _write

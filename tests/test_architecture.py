@@ -41,8 +41,9 @@ def _parents(module: str) -> list[str]:
 
 
 def _is_type_checking(test: ast.expr) -> bool:
-    return ((isinstance(test, ast.Name) and test.id == "TYPE_CHECKING")
-            or (isinstance(test, ast.Attribute) and test.attr == "TYPE_CHECKING"))
+    return (isinstance(test, ast.Name) and test.id == "TYPE_CHECKING") or (
+        isinstance(test, ast.Attribute) and test.attr == "TYPE_CHECKING"
+    )
 
 
 def _import_nodes(body: list[ast.stmt], functions: bool) -> Iterator[ast.Import | ast.ImportFrom]:
@@ -59,8 +60,7 @@ def _import_nodes(body: list[ast.stmt], functions: bool) -> Iterator[ast.Import 
                 yield from _import_nodes(node.body, functions)
             yield from _import_nodes(node.orelse, functions)
         elif isinstance(node, ast.Try):
-            for block in (node.body, node.orelse, node.finalbody,
-                          *(h.body for h in node.handlers)):
+            for block in (node.body, node.orelse, node.finalbody, *(h.body for h in node.handlers)):
                 yield from _import_nodes(block, functions)
         elif isinstance(node, (ast.ClassDef, ast.With, ast.For, ast.While)):
             yield from _import_nodes(node.body, functions)
@@ -90,7 +90,7 @@ def _imports(module: str, functions: bool = False) -> tuple[set[str], set[str]]:
             continue
         if node.level:
             base = package.split(".")
-            base = base[:len(base) - (node.level - 1)]
+            base = base[: len(base) - (node.level - 1)]
             target = ".".join(base + ([node.module] if node.module else []))
         else:
             target = node.module or ""
@@ -118,7 +118,7 @@ def _find_cycle(graph: dict[str, set[str]]) -> list[str] | None:
         stack.append(m)
         for n in sorted(graph[m]):
             if state.get(n) == 1:
-                return [*stack[stack.index(n):], n]
+                return [*stack[stack.index(n) :], n]
             if n not in state and (found := visit(n)):
                 return found
         stack.pop()
@@ -149,8 +149,7 @@ def test_no_import_cycle_even_through_imports_in_functions():
     # A module may import inside a function to load a heavy library only when needed,
     # never to hide a cycle.
     cycle = _find_cycle(_graph(functions=True))
-    assert cycle is None, "import cycle (through imports in functions): " + " -> ".join(
-        cycle or [])
+    assert cycle is None, "import cycle (through imports in functions): " + " -> ".join(cycle or [])
 
 
 @pytest.mark.parametrize("module", sorted(m for m in MODULES if m.startswith("evsim.core")))
@@ -173,15 +172,15 @@ def test_core_imports_no_heavy_library(module):
             chain = [m]
             while came_from[chain[-1]] is not None:
                 chain.append(came_from[chain[-1]])
-            pytest.fail(f"{module} imports {', '.join(bad)} through "
-                        + " <- ".join(chain))
+            pytest.fail(f"{module} imports {', '.join(bad)} through " + " <- ".join(chain))
 
 
 def _loaded_after(code: str) -> set[str]:
     """The top-level modules loaded in a fresh interpreter after running ``code``."""
     probe = f"{code}\nimport sys\nprint(' '.join(sorted(sys.modules)))"
-    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
-                         timeout=300, check=True).stdout
+    out = subprocess.run(
+        [sys.executable, "-c", probe], capture_output=True, text=True, timeout=300, check=True
+    ).stdout
     return set(out.strip().splitlines()[-1].split())
 
 
@@ -194,8 +193,7 @@ def test_import_evsim_loads_no_heavy_library():
 def test_a_simulation_on_a_shipped_cycle_loads_no_pandas_nor_plotting():
     # `evsim run --cycle udds`: the shipped tables are read without pandas; matplotlib
     # is for plots, scipy.optimize for calibration, the measured-data readers for files.
-    loaded = _loaded_after("from evsim import cli\n"
-                           "cli.main(['run', '--cycle', 'udds', '--json'])")
+    loaded = _loaded_after("from evsim import cli\ncli.main(['run', '--cycle', 'udds', '--json'])")
     assert not {"pandas", "matplotlib", "scipy.optimize", "evsim.io"} & loaded
 
 
@@ -216,8 +214,7 @@ def test_every_equation_function_is_what_the_package_calls():
     unused = []
     for file, name in _physics_functions():
         used = re.compile(rf"\b{name}\b")
-        if not any(used.search(text.replace(f"def {name}(", ""))
-                   for text in sources.values()):
+        if not any(used.search(text.replace(f"def {name}(", "")) for text in sources.values()):
             unused.append(f"physics/{file}: {name}")
     assert len(_physics_functions()) > 40  # the search found the equations
     assert not unused, "called by nothing in the package: " + ", ".join(unused)
@@ -226,10 +223,24 @@ def test_every_equation_function_is_what_the_package_calls():
 def test_the_loop_calls_a_step_function_per_block():
     # core.loop.run reads like Figure 1: the blocks, in order, each one call of core.steps
     text = (SRC / "core" / "loop.py").read_text(encoding="utf-8")
-    body = text[text.index("def run("):text.index("def allocate(")]
-    order = ["cell_state", "trace_check", "road_step", "trace_step", "driver_step",
-             "demand_step", "drive_efficiency", "limits_step", "shed_regen", "solve_step",
-             "battery_step", "account_step"]
+    body = text[text.index("def run(") : text.index("def allocate(")]
+    order = [
+        "cell_state",
+        "trace_check",
+        "road_step",
+        "trace_step",
+        "driver_step",
+        "demand_step",
+        "drive_efficiency",
+        "limits_step",
+        "shed_regen",
+        "solve_step",
+        "battery_step",
+        "account_step",
+    ]
     at = [body.index(f"s.{name}(") for name in order]
     assert at == sorted(at)
-    assert body.count("\n") <= 75
+    # short enough to read as the figure: its code, without signature, docstring, comments
+    code = body[body.index('"""', body.index('"""') + 3) + 3 : body.index("return int(")]
+    lines = [ln for ln in code.splitlines() if ln.strip() and not ln.strip().startswith("#")]
+    assert len(lines) <= 60

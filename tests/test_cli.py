@@ -19,9 +19,20 @@ REX_PRESET = "bmw-i3-2014-rex"
 BEV_PRESET = "bmw-i3-2014-bev"
 #: The 15 shipped cycles in the order SOURCES.md / `evsim cycles` lists them.
 SHIPPED_CYCLES = (
-    "nedc", "ftp75", "udds", "hwfet", "us06", "sc03",
-    "wltc_class1", "wltc_class2", "wltc_class3a", "wltc_class3b",
-    "artemis_urban", "artemis_road", "artemis_motorway130", "artemis_motorway150",
+    "nedc",
+    "ftp75",
+    "udds",
+    "hwfet",
+    "us06",
+    "sc03",
+    "wltc_class1",
+    "wltc_class2",
+    "wltc_class3a",
+    "wltc_class3b",
+    "artemis_urban",
+    "artemis_road",
+    "artemis_motorway130",
+    "artemis_motorway150",
     "jc08",
 )
 
@@ -33,10 +44,20 @@ HWFET_KM = 16.51
 DT_S = 0.1
 
 SUMMARY_TYPES = {
-    "vehicle": str, "cycle": str, "duration_s": float, "distance_km": float,
-    "battery_energy_wh": float, "consumption_wh_per_km": float, "traction_energy_wh": float,
-    "regen_energy_wh": float, "aux_energy_wh": float, "soc_start": float, "soc_end": float,
-    "max_speed_error_kmh": float, "energy_balance_residual_pct": float, "breakdown_wh": dict,
+    "vehicle": str,
+    "cycle": str,
+    "duration_s": float,
+    "distance_km": float,
+    "battery_energy_wh": float,
+    "consumption_wh_per_km": float,
+    "traction_energy_wh": float,
+    "regen_energy_wh": float,
+    "aux_energy_wh": float,
+    "soc_start": float,
+    "soc_end": float,
+    "max_speed_error_kmh": float,
+    "energy_balance_residual_pct": float,
+    "breakdown_wh": dict,
 }
 
 
@@ -53,8 +74,19 @@ def _json(proc) -> dict:
 def base_run(tmp_path_factory, run_cli):
     """The REx on HWFET with --json, --trace and --plot (relative paths, run in a tmp dir)."""
     d = tmp_path_factory.mktemp("base")
-    proc = run_cli("run", "--vehicle", REX_PRESET, "--cycle", "hwfet", "--json",
-                   "--trace", "trace.csv", "--plot", "plot.png", cwd=d)
+    proc = run_cli(
+        "run",
+        "--vehicle",
+        REX_PRESET,
+        "--cycle",
+        "hwfet",
+        "--json",
+        "--trace",
+        "trace.csv",
+        "--plot",
+        "plot.png",
+        cwd=d,
+    )
     return proc, d
 
 
@@ -69,8 +101,9 @@ def test_run_json_has_the_documented_keys_and_types(base):
         assert isinstance(base[key], typ), (key, type(base[key]))
     assert base["vehicle"] == REX_PRESET and base["cycle"] == "hwfet"
     assert all(isinstance(v, float) for v in base["breakdown_wh"].values())
-    assert {"aero", "rolling", "friction_brakes", "motor_inverter_losses",
-            "auxiliaries"} <= set(base["breakdown_wh"])
+    assert {"aero", "rolling", "friction_brakes", "motor_inverter_losses", "auxiliaries"} <= set(
+        base["breakdown_wh"]
+    )
 
 
 def test_run_json_values_make_physical_sense(base):
@@ -82,11 +115,13 @@ def test_run_json_values_make_physical_sense(base):
     assert base["max_speed_error_kmh"] < 2.0
     # eq 29: consumption = battery energy / distance.
     assert base["consumption_wh_per_km"] == pytest.approx(
-        base["battery_energy_wh"] / base["distance_km"], rel=1e-9)
+        base["battery_energy_wh"] / base["distance_km"], rel=1e-9
+    )
     # Case 1 (no --aux): no auxiliary energy; the battery gives traction minus regeneration.
     assert base["aux_energy_wh"] == 0.0
     assert base["battery_energy_wh"] == pytest.approx(
-        base["traction_energy_wh"] - base["regen_energy_wh"], rel=1e-9)
+        base["traction_energy_wh"] - base["regen_energy_wh"], rel=1e-9
+    )
     assert base["regen_energy_wh"] > 0.0
     assert base["soc_start"] == 0.9  # battery.soc_start of the preset
     assert base["soc_end"] < base["soc_start"]
@@ -105,8 +140,9 @@ def test_trace_csv(base_run, base):
     assert float(rows[-1]["time_s"]) == pytest.approx(HWFET_S)
     assert float(rows[1]["time_s"]) == pytest.approx(DT_S)
     # The cumulative energy column ends at the summary's figure (CSV keeps 6 digits).
-    assert float(rows[-1]["battery_energy_wh"]) == pytest.approx(base["battery_energy_wh"],
-                                                                 rel=1e-5)
+    assert float(rows[-1]["battery_energy_wh"]) == pytest.approx(
+        base["battery_energy_wh"], rel=1e-5
+    )
 
 
 def test_plot_png(base_run):
@@ -128,17 +164,18 @@ def test_test_mass_kg_heavier_needs_more_energy(base, run_cli):
     # Rolling resistance (eq 25) is proportional to mass: 1800/1390 = 1.295 times the
     # base; the driver's speed trace differs a little, hence 2 %.
     assert s["breakdown_wh"]["rolling"] / base["breakdown_wh"]["rolling"] == pytest.approx(
-        1800.0 / 1390.0, rel=0.02)
+        1800.0 / 1390.0, rel=0.02
+    )
     assert s["battery_energy_wh"] > base["battery_energy_wh"]
 
 
 def test_set_drag_coefficient(base, run_cli):
-    s = _json(run_cli("run", "--cycle", "hwfet", "--json", "--set",
-                      "body.drag_coefficient=0.40"))
+    s = _json(run_cli("run", "--cycle", "hwfet", "--json", "--set", "body.drag_coefficient=0.40"))
     # Aero drag (eq 24) is proportional to Cd: 0.40/0.30 = 4/3 of the base aero energy,
     # within 2 % for the slightly different speed trace.
     assert s["breakdown_wh"]["aero"] / base["breakdown_wh"]["aero"] == pytest.approx(
-        0.40 / 0.30, rel=0.02)
+        0.40 / 0.30, rel=0.02
+    )
     assert s["battery_energy_wh"] > base["battery_energy_wh"]
 
 
@@ -149,17 +186,38 @@ def bev_hwfet(run_cli) -> dict:
 
 def test_coastdown_larger_c_needs_more_energy_on_hwfet(bev_hwfet, run_cli):
     # Doubling C (0.01626 -> 0.03252 lbf/mph^2) doubles the v^2 part of the road load.
-    s = _json(run_cli("run", "--vehicle", BEV_PRESET, "--cycle", "hwfet", "--json",
-                      "--coastdown-lbf", "22.9,0.346,0.03252"))
+    s = _json(
+        run_cli(
+            "run",
+            "--vehicle",
+            BEV_PRESET,
+            "--cycle",
+            "hwfet",
+            "--json",
+            "--coastdown-lbf",
+            "22.9,0.346,0.03252",
+        )
+    )
     assert s["battery_energy_wh"] > bev_hwfet["battery_energy_wh"]
     # The kernel books C v^2 as "aero": twice the base within 2 % (speed-trace difference).
     assert s["breakdown_wh"]["aero"] / bev_hwfet["breakdown_wh"]["aero"] == pytest.approx(
-        2.0, rel=0.02)
+        2.0, rel=0.02
+    )
 
 
 def test_coastdown_lbf_with_the_presets_values_changes_nothing(bev_hwfet, capsys):
-    rc = cli.main(["run", "--vehicle", BEV_PRESET, "--cycle", "hwfet", "--json",
-                   "--coastdown-lbf", "22.9,0.346,0.01626"])
+    rc = cli.main(
+        [
+            "run",
+            "--vehicle",
+            BEV_PRESET,
+            "--cycle",
+            "hwfet",
+            "--json",
+            "--coastdown-lbf",
+            "22.9,0.346,0.01626",
+        ]
+    )
     assert rc == 0
     s = json.loads(capsys.readouterr().out)
     assert s["battery_energy_wh"] == pytest.approx(bev_hwfet["battery_energy_wh"], rel=1e-12)
@@ -172,8 +230,7 @@ def test_coastdown_lbf_switches_the_rex_to_coastdown(base, bev_hwfet, capsys):
     assert rc == 0
     s = json.loads(capsys.readouterr().out)
     assert s["battery_energy_wh"] != pytest.approx(base["battery_energy_wh"], rel=1e-3)
-    assert s["breakdown_wh"]["aero"] == pytest.approx(bev_hwfet["breakdown_wh"]["aero"],
-                                                      rel=0.02)
+    assert s["breakdown_wh"]["aero"] == pytest.approx(bev_hwfet["breakdown_wh"]["aero"], rel=0.02)
 
 
 def test_aux_case2(base, run_cli):
@@ -294,49 +351,99 @@ def _cycle_file(tmp: Path, name: str, text: str) -> Path:
 
 # (id, builder(tmp, write_rex_variant) -> extra args, strings the one stderr line must name)
 BAD_RUNS = {
-    "malformed cycle": (lambda t, wv: ["--cycle", _cycle_file(
-        t, "ragged.csv", "time_s,speed_kmh\n0,0\n1,2,3,4\n2,0\n").name], ["ragged.csv"]),
-    "empty cycle": (lambda t, wv: ["--cycle", _cycle_file(t, "empty.csv", "").name],
-                    ["empty.csv", "empty"]),
-    "non-numeric speed": (lambda t, wv: ["--cycle", _cycle_file(
-        t, "words.csv", "time_s,speed_kmh\n0,0\n1,fast\n2,0\n").name],
-        ["words.csv", "speed_kmh", "fast"]),
-    "NaN speed": (lambda t, wv: ["--cycle", _cycle_file(
-        t, "nan.csv", "time_s,speed_mps\n0,0\n1,NaN\n2,0\n").name],
-        ["nan.csv", "speed_mps", "nan"]),
-    "negative speed": (lambda t, wv: ["--cycle", _cycle_file(
-        t, "reverse.csv", "time_s,speed_kmh\n0,0\n1,-3\n2,0\n").name],
-        ["reverse.csv", "speed_kmh", "-3"]),
-    "negative time": (lambda t, wv: ["--cycle", _cycle_file(
-        t, "early.csv", "time_s,speed_kmh\n-2,0\n1,3\n2,0\n").name],
-        ["early.csv", "time_s", "-2"]),
-    "non-monotonic time": (lambda t, wv: ["--cycle", _cycle_file(
-        t, "loop.csv", "time_s,speed_kmh\n0,0\n5,3\n4,0\n").name],
-        ["loop.csv", "time_s", "4"]),
+    "malformed cycle": (
+        lambda t, wv: [
+            "--cycle",
+            _cycle_file(t, "ragged.csv", "time_s,speed_kmh\n0,0\n1,2,3,4\n2,0\n").name,
+        ],
+        ["ragged.csv"],
+    ),
+    "empty cycle": (
+        lambda t, wv: ["--cycle", _cycle_file(t, "empty.csv", "").name],
+        ["empty.csv", "empty"],
+    ),
+    "non-numeric speed": (
+        lambda t, wv: [
+            "--cycle",
+            _cycle_file(t, "words.csv", "time_s,speed_kmh\n0,0\n1,fast\n2,0\n").name,
+        ],
+        ["words.csv", "speed_kmh", "fast"],
+    ),
+    "NaN speed": (
+        lambda t, wv: [
+            "--cycle",
+            _cycle_file(t, "nan.csv", "time_s,speed_mps\n0,0\n1,NaN\n2,0\n").name,
+        ],
+        ["nan.csv", "speed_mps", "nan"],
+    ),
+    "negative speed": (
+        lambda t, wv: [
+            "--cycle",
+            _cycle_file(t, "reverse.csv", "time_s,speed_kmh\n0,0\n1,-3\n2,0\n").name,
+        ],
+        ["reverse.csv", "speed_kmh", "-3"],
+    ),
+    "negative time": (
+        lambda t, wv: [
+            "--cycle",
+            _cycle_file(t, "early.csv", "time_s,speed_kmh\n-2,0\n1,3\n2,0\n").name,
+        ],
+        ["early.csv", "time_s", "-2"],
+    ),
+    "non-monotonic time": (
+        lambda t, wv: [
+            "--cycle",
+            _cycle_file(t, "loop.csv", "time_s,speed_kmh\n0,0\n5,3\n4,0\n").name,
+        ],
+        ["loop.csv", "time_s", "4"],
+    ),
     "unknown cycle": (lambda t, wv: ["--cycle", "ftp99"], ["ftp99", "cycle"]),
-    "unknown vehicle": (lambda t, wv: ["--cycle", "udds", "--vehicle", "bmw-i8"],
-                        ["bmw-i8", "vehicle"]),
-    "negative mass": (lambda t, wv: ["--cycle", "udds", "--vehicle", wv(
-        "neg.yaml", "body.mass_kg", -1390.0).name], ["neg.yaml", "body.mass_kg", "-1390"]),
-    "efficiency > 1": (lambda t, wv: ["--cycle", "udds", "--vehicle", wv(
-        "eff.yaml", "transmission.efficiency", 1.03).name],
-        ["eff.yaml", "transmission.efficiency", "1.03"]),
-    "missing parameter": (lambda t, wv: ["--cycle", "udds", "--vehicle", wv(
-        "gap.yaml", "body.frontal_area_m2", delete=True).name],
-        ["gap.yaml", "body.frontal_area_m2"]),
-    "bad --set path": (lambda t, wv: ["--cycle", "udds", "--set", "body.mas_kg=1500"],
-                       [REX_PRESET, "body.mas_kg", "1500"]),
+    "unknown vehicle": (
+        lambda t, wv: ["--cycle", "udds", "--vehicle", "bmw-i8"],
+        ["bmw-i8", "vehicle"],
+    ),
+    "negative mass": (
+        lambda t, wv: [
+            "--cycle",
+            "udds",
+            "--vehicle",
+            wv("neg.yaml", "body.mass_kg", -1390.0).name,
+        ],
+        ["neg.yaml", "body.mass_kg", "-1390"],
+    ),
+    "efficiency > 1": (
+        lambda t, wv: [
+            "--cycle",
+            "udds",
+            "--vehicle",
+            wv("eff.yaml", "transmission.efficiency", 1.03).name,
+        ],
+        ["eff.yaml", "transmission.efficiency", "1.03"],
+    ),
+    "missing parameter": (
+        lambda t, wv: [
+            "--cycle",
+            "udds",
+            "--vehicle",
+            wv("gap.yaml", "body.frontal_area_m2", delete=True).name,
+        ],
+        ["gap.yaml", "body.frontal_area_m2"],
+    ),
+    "bad --set path": (
+        lambda t, wv: ["--cycle", "udds", "--set", "body.mas_kg=1500"],
+        [REX_PRESET, "body.mas_kg", "1500"],
+    ),
 }
 
 
 @pytest.mark.parametrize("case", list(BAD_RUNS))
-def test_bad_input_one_line_exit_1_no_files(tmp_path, case, run_cli, one_line_error,
-                                            write_rex_variant):
+def test_bad_input_one_line_exit_1_no_files(
+    tmp_path, case, run_cli, one_line_error, write_rex_variant
+):
     build, needles = BAD_RUNS[case]
     args = build(tmp_path, write_rex_variant)
     before = set(tmp_path.iterdir())
-    proc = run_cli("run", *args, "--json", "--trace", "out.csv", "--plot", "out.png",
-                   cwd=tmp_path)
+    proc = run_cli("run", *args, "--json", "--trace", "out.csv", "--plot", "out.png", cwd=tmp_path)
     assert proc.returncode == 1, (proc.returncode, proc.stderr)
     line = one_line_error(proc.stderr, *needles)
     assert line.startswith("evsim: error:")
@@ -364,16 +471,16 @@ UNFOLLOWABLE = {
 def test_unfollowable_cycle_runs_and_reports_the_error(tmp_path, case, run_cli):
     text, min_error = UNFOLLOWABLE[case]
     (tmp_path / "hard.csv").write_text(text, encoding="utf-8")
-    s = _json(run_cli("run", "--cycle", "hard.csv", "--json", "--trace", "t.csv",
-                      cwd=tmp_path))
+    s = _json(run_cli("run", "--cycle", "hard.csv", "--json", "--trace", "t.csv", cwd=tmp_path))
     assert s["max_speed_error_kmh"] > min_error
     assert s["distance_km"] < s["cycle_distance_km"]
     assert (tmp_path / "t.csv").is_file()
 
 
 def test_unsupported_plot_format_is_a_clean_error(tmp_path, run_cli, one_line_error):
-    proc = run_cli("run", "--cycle", "udds", "--trace", "out.csv", "--plot", "out.xyz",
-                   cwd=tmp_path)
+    proc = run_cli(
+        "run", "--cycle", "udds", "--trace", "out.csv", "--plot", "out.xyz", cwd=tmp_path
+    )
     assert proc.returncode == 1
     one_line_error(proc.stderr, "out.xyz")
     assert not (tmp_path / "out.csv").exists()
@@ -405,17 +512,28 @@ BAD_ARGS = [
     ("set without =", ["--cycle", "udds", "--set", "body.mass_kg"], ["--set", "body.mass_kg"]),
     ("set unknown section", ["--cycle", "udds", "--set", "chassis.mass_kg=1"], ["chassis"]),
     ("set below a leaf", ["--cycle", "udds", "--set", "body.mass_kg.x=1"], ["body.mass_kg.x"]),
-    ("set non-numeric", ["--cycle", "udds", "--set", "body.mass_kg=heavy"],
-     ["body.mass_kg", "heavy"]),
-    ("set out of range", ["--cycle", "udds", "--set", "transmission.efficiency=1.5"],
-     ["transmission.efficiency", "1.5"]),
-    ("coastdown two values", ["--cycle", "udds", "--coastdown-lbf", "1,2"],
-     ["--coastdown-lbf", "1,2"]),
+    (
+        "set non-numeric",
+        ["--cycle", "udds", "--set", "body.mass_kg=heavy"],
+        ["body.mass_kg", "heavy"],
+    ),
+    (
+        "set out of range",
+        ["--cycle", "udds", "--set", "transmission.efficiency=1.5"],
+        ["transmission.efficiency", "1.5"],
+    ),
+    (
+        "coastdown two values",
+        ["--cycle", "udds", "--coastdown-lbf", "1,2"],
+        ["--coastdown-lbf", "1,2"],
+    ),
     ("coastdown word", ["--cycle", "udds", "--coastdown-lbf", "1,x,2"], ["--coastdown-lbf", "x"]),
-    ("coastdown negative C", ["--cycle", "udds", "--coastdown-lbf", "20,0.3,-0.01"],
-     ["road_load.coastdown.c_lbf_per_mph2", "-0.01"]),
-    ("test mass negative", ["--cycle", "udds", "--test-mass-kg", "-100"],
-     ["body.mass_kg", "-100"]),
+    (
+        "coastdown negative C",
+        ["--cycle", "udds", "--coastdown-lbf", "20,0.3,-0.01"],
+        ["road_load.coastdown.c_lbf_per_mph2", "-0.01"],
+    ),
+    ("test mass negative", ["--cycle", "udds", "--test-mass-kg", "-100"], ["body.mass_kg", "-100"]),
     ("test mass word", ["--cycle", "udds", "--test-mass-kg", "lots"], ["--test-mass-kg", "lots"]),
     ("dt too long", ["--cycle", "udds", "--dt", "2"], ["dt", "2"]),
     ("dt zero", ["--cycle", "udds", "--dt", "0"], ["dt", "0"]),
@@ -447,13 +565,19 @@ def test_output_folder_missing_in_process(tmp_path, capsys, one_line_error):
     assert not out.exists()
 
 
-@pytest.mark.parametrize("fname, text, needles", [
-    ("hdr.csv", "time_s,speed_kmh\n", ["hdr.csv", "time_s"]),
-    ("nospeed.csv", "time_s,v\n0,0\n1,1\n", ["nospeed.csv", "speed"]),
-    ("cliff.csv", "time_s,speed_kmh,grade_pct\n0,0,0\n1,1,120\n", ["cliff.csv", "grade_pct",
-                                                                  "120"]),
-    ("dup.csv", "time_s,speed_kmh\n0,0\n1,1\n1,2\n", ["dup.csv", "time_s"]),
-])
+@pytest.mark.parametrize(
+    "fname, text, needles",
+    [
+        ("hdr.csv", "time_s,speed_kmh\n", ["hdr.csv", "time_s"]),
+        ("nospeed.csv", "time_s,v\n0,0\n1,1\n", ["nospeed.csv", "speed"]),
+        (
+            "cliff.csv",
+            "time_s,speed_kmh,grade_pct\n0,0,0\n1,1,120\n",
+            ["cliff.csv", "grade_pct", "120"],
+        ),
+        ("dup.csv", "time_s,speed_kmh\n0,0\n1,1\n1,2\n", ["dup.csv", "time_s"]),
+    ],
+)
 def test_bad_cycle_in_process(tmp_path, capsys, fname, text, needles, one_line_error):
     p = _cycle_file(tmp_path, fname, text)
     trace = tmp_path / "o.csv"
@@ -462,11 +586,14 @@ def test_bad_cycle_in_process(tmp_path, capsys, fname, text, needles, one_line_e
     assert not trace.exists()
 
 
-@pytest.mark.parametrize("path, value, needles", [
-    ("body.colour", "red", ["body.colour", "red", "unknown parameter"]),
-    ("transmission", "DELETE", ["transmission"]),
-    ("battery.cells_series", 0, ["battery.cells_series", "0"]),
-])
+@pytest.mark.parametrize(
+    "path, value, needles",
+    [
+        ("body.colour", "red", ["body.colour", "red", "unknown parameter"]),
+        ("transmission", "DELETE", ["transmission"]),
+        ("battery.cells_series", 0, ["battery.cells_series", "0"]),
+    ],
+)
 def test_bad_vehicle_in_process(write_rex_variant, capsys, path, value, needles, one_line_error):
     p = write_rex_variant("v.yaml", path, value, delete=value == "DELETE")
     assert cli.main(["run", "--vehicle", str(p), "--cycle", "udds"]) == 1

@@ -21,8 +21,9 @@ def forward(run_cli):
 
 
 def test_backward_mode_follows_the_trace(run_cli, forward):
-    s = _json(run_cli("run", "--vehicle", BEV_PRESET, "--cycle", "udds", "--mode", "backward",
-                      "--json"))
+    s = _json(
+        run_cli("run", "--vehicle", BEV_PRESET, "--cycle", "udds", "--mode", "backward", "--json")
+    )
     assert s["mode"] == "backward" and forward["mode"] == "forward"
     assert s["max_speed_error_kmh"] == 0.0 < forward["max_speed_error_kmh"]
     assert s["trace_short_s"] == 0.0
@@ -32,8 +33,9 @@ def test_backward_mode_follows_the_trace(run_cli, forward):
 
 
 def test_summary_record_prints_the_same_summary(run_cli, forward):
-    s = _json(run_cli("run", "--vehicle", BEV_PRESET, "--cycle", "udds", "--record", "summary",
-                      "--json"))
+    s = _json(
+        run_cli("run", "--vehicle", BEV_PRESET, "--cycle", "udds", "--record", "summary", "--json")
+    )
     assert s == forward
 
 

@@ -46,8 +46,7 @@ def test_coastdown_aero_follows_air_density_on_the_road_not_on_the_dyno(bev):
     dyno = evsim.simulate(bev, _cruise(v, dyno=True), ambient_c=-17.0)
     # Road: C v^2 rho/rho_ref, rho = 101325/(287.05 * 256.15) = 1.3780, rho_ref 1.167.
     # The held speed is within the driver's 0.1 % of 70 mph, so 0.5 % on the force.
-    assert _steady(road, "aero_force_n") == pytest.approx(c_n * v * v * 1.3780 / 1.167,
-                                                          rel=5e-3)
+    assert _steady(road, "aero_force_n") == pytest.approx(c_n * v * v * 1.3780 / 1.167, rel=5e-3)
     # Dyno: the road load as set, C v^2.
     assert _steady(dyno, "aero_force_n") == pytest.approx(c_n * v * v, rel=5e-3)
 
@@ -114,16 +113,20 @@ def test_wall_energy_uses_the_charger_at_the_ambient(bev):
     assert s["wall_energy_wh"] == pytest.approx(s["battery_energy_wh"] / 0.8692)
     # No ambient given: the vehicle's 20 degC, between 4 (0.8692) and 22 degC (0.8818):
     # 0.8692 + (20 - 4)/18 * 0.0126 = 0.8804.
-    assert evsim.simulate(bev, "udds").summary["charger_efficiency"] == \
-        pytest.approx(0.8804, abs=1e-4)
+    assert evsim.simulate(bev, "udds").summary["charger_efficiency"] == pytest.approx(
+        0.8804, abs=1e-4
+    )
 
 
-@pytest.mark.parametrize(("kwargs", "field"), [
-    ({"ambient_c": -80.0}, "ambient_c"),
-    ({"ambient_c": float("nan")}, "ambient_c"),
-    ({"cabin_setpoint_c": 50.0}, "cabin_setpoint_c"),
-    ({"hvac": "maybe"}, "hvac"),
-])
+@pytest.mark.parametrize(
+    ("kwargs", "field"),
+    [
+        ({"ambient_c": -80.0}, "ambient_c"),
+        ({"ambient_c": float("nan")}, "ambient_c"),
+        ({"cabin_setpoint_c": 50.0}, "cabin_setpoint_c"),
+        ({"hvac": "maybe"}, "hvac"),
+    ],
+)
 def test_bad_conditions_are_rejected(bev, kwargs, field):
     with pytest.raises(EvsimInputError) as info:
         evsim.simulate(bev, "udds", **kwargs)
@@ -142,8 +145,13 @@ def test_set_point_needs_a_climate_model(bev):
 
 
 def test_measured_climate_power_is_replaced_by_the_model_not_added(bev):
-    trip_file = (Path(__file__).resolve().parents[1] / "data" / "measured" /
-                 "tum_bmw_i3_trips" / "TripA04.csv.gz")
+    trip_file = (
+        Path(__file__).resolve().parents[1]
+        / "data"
+        / "measured"
+        / "tum_bmw_i3_trips"
+        / "TripA04.csv.gz"
+    )
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the file's data-quality notes, if any
         cyc = evsim.load_cycle(trip_file)
@@ -159,8 +167,8 @@ def test_measured_climate_power_is_replaced_by_the_model_not_added(bev):
     # Model on: the model's energy (blower included) + base load, the measurement dropped.
     on = evsim.simulate(bev, cyc, cabin_setpoint_c=22.0)
     assert on.summary["aux_energy_wh"] == pytest.approx(
-        on.summary["hvac_energy_wh"] + 250.0 * hours, rel=1e-3)
-
+        on.summary["hvac_energy_wh"] + 250.0 * hours, rel=1e-3
+    )
 
 
 def test_measured_battery_temperature_sets_the_cell_resistance(bev):

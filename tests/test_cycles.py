@@ -15,9 +15,20 @@ MPH_TO_KMH = 1.609344  # exact (international mile)
 
 #: The 15 cycles that ship with evsim (src/evsim/data/cycles/SOURCES.md).
 SHIPPED_CYCLES = (
-    "nedc", "ftp75", "udds", "hwfet", "us06", "sc03",
-    "wltc_class1", "wltc_class2", "wltc_class3a", "wltc_class3b",
-    "artemis_urban", "artemis_road", "artemis_motorway130", "artemis_motorway150",
+    "nedc",
+    "ftp75",
+    "udds",
+    "hwfet",
+    "us06",
+    "sc03",
+    "wltc_class1",
+    "wltc_class2",
+    "wltc_class3a",
+    "wltc_class3b",
+    "artemis_urban",
+    "artemis_road",
+    "artemis_motorway130",
+    "artemis_motorway150",
     "jc08",
 )
 
@@ -126,7 +137,7 @@ def test_nedc_is_four_ece15_and_an_eudc(shipped):
     v = shipped["nedc"].speed_mps * 3.6
     ece = v[0:196]
     for k in range(1, 4):
-        assert np.array_equal(v[195 * k:195 * k + 196], ece)
+        assert np.array_equal(v[195 * k : 195 * k + 196], ece)
     assert ece.max() == pytest.approx(50.0, abs=KMH_TOL)
     assert v[780:].max() == pytest.approx(120.0, abs=KMH_TOL)
     assert shipped["nedc"].duration_s == 4 * 195 + 400
@@ -157,13 +168,17 @@ def test_load_cycle_by_name_is_case_insensitive_and_passes_cycles_through(shippe
 
 # --------------------------------------------------------------------------- custom CSVs
 
+
 # A trapezoid 0 -> 10 m/s -> 10 m/s -> 0 at t = 0, 10, 20, 30 s covers
 # 10*10/2 + 10*10 + 10*10/2 = 200 m by the trapezoidal rule.
-@pytest.mark.parametrize("column, value", [
-    ("speed_mps", "10"),
-    ("speed_kmh", "36"),          # 36 km/h = 10 m/s exactly
-    ("speed_mph", "22.369362920544024"),  # 10 m/s / 0.44704 (m/s)/mph
-])
+@pytest.mark.parametrize(
+    "column, value",
+    [
+        ("speed_mps", "10"),
+        ("speed_kmh", "36"),  # 36 km/h = 10 m/s exactly
+        ("speed_mph", "22.369362920544024"),  # 10 m/s / 0.44704 (m/s)/mph
+    ],
+)
 def test_custom_cycle_units(write_cycle, column, value):
     p = write_cycle("trap.csv", f"time_s,{column}\n0,0\n10,{value}\n20,{value}\n30,0\n")
     c = load_cycle(p)
@@ -220,8 +235,11 @@ def test_custom_cycle_grade(write_cycle):
 
 
 def test_custom_cycle_ignores_unknown_columns(write_cycle):
-    p = write_cycle("extra.csv", "phase,time_s,note,speed_kmh,temperature_c\n"
-                    "1,0,start,0,20\n1,1,go,18,20\n2,2,stop here,0,21\n")
+    p = write_cycle(
+        "extra.csv",
+        "phase,time_s,note,speed_kmh,temperature_c\n"
+        "1,0,start,0,20\n1,1,go,18,20\n2,2,stop here,0,21\n",
+    )
     c = load_cycle(p)
     assert np.allclose(c.speed_mps, [0.0, 5.0, 0.0])
     assert c.grade_pct is None
@@ -274,8 +292,7 @@ BAD_CYCLES = [
 ]
 
 
-@pytest.mark.parametrize("fname, content, field, value", BAD_CYCLES,
-                         ids=[b[0] for b in BAD_CYCLES])
+@pytest.mark.parametrize("fname, content, field, value", BAD_CYCLES, ids=[b[0] for b in BAD_CYCLES])
 def test_bad_cycle_file_is_rejected(write_cycle, fname, content, field, value):
     p = write_cycle(fname, content)
     with pytest.raises(EvsimInputError) as info:

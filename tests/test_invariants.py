@@ -18,8 +18,7 @@ from hypothesis import strategies as st
 import evsim
 from evsim.cycles import Cycle
 
-SETTINGS = settings(max_examples=40, deadline=None,
-                    suppress_health_check=[HealthCheck.too_slow])
+SETTINGS = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 
 @pytest.fixture(scope="module")
@@ -45,27 +44,35 @@ def random_cycles(draw) -> Cycle:
     return Cycle("random", t, np.array(speeds), grade)
 
 
-inputs = st.fixed_dictionaries({
-    "cycle": random_cycles(),
-    "dt_s": st.sampled_from([0.05, 0.1, 0.25, 0.4]),
-    "soc_start": st.floats(0.0, 1.0),
-    "aux_power_w": st.floats(0.0, 5000.0),
-    "mass_kg": st.floats(900.0, 2500.0),
-    "preset": st.sampled_from(["rex", "bev"]),
-    # Road conditions: an ambient temperature changes the air density, the tyres' rolling
-    # resistance and the cell resistance; a set point adds the climate-control load.
-    "ambient_c": st.one_of(st.none(), st.floats(-30.0, 45.0)),
-    "cabin_setpoint_c": st.one_of(st.none(), st.floats(16.0, 28.0)),
-})
+inputs = st.fixed_dictionaries(
+    {
+        "cycle": random_cycles(),
+        "dt_s": st.sampled_from([0.05, 0.1, 0.25, 0.4]),
+        "soc_start": st.floats(0.0, 1.0),
+        "aux_power_w": st.floats(0.0, 5000.0),
+        "mass_kg": st.floats(900.0, 2500.0),
+        "preset": st.sampled_from(["rex", "bev"]),
+        # Road conditions: an ambient temperature changes the air density, the tyres' rolling
+        # resistance and the cell resistance; a set point adds the climate-control load.
+        "ambient_c": st.one_of(st.none(), st.floats(-30.0, 45.0)),
+        "cabin_setpoint_c": st.one_of(st.none(), st.floats(16.0, 28.0)),
+    }
+)
 
 
 def _run(case, rex, bev):
     base = rex if case["preset"] == "rex" else bev
     v = base.with_overrides({"body.mass_kg": case["mass_kg"]})
-    return evsim.simulate(v, case["cycle"], dt_s=case["dt_s"], soc_start=case["soc_start"],
-                          aux_power_w=case["aux_power_w"], aux="case2",
-                          ambient_c=case.get("ambient_c"),
-                          cabin_setpoint_c=case.get("cabin_setpoint_c"))
+    return evsim.simulate(
+        v,
+        case["cycle"],
+        dt_s=case["dt_s"],
+        soc_start=case["soc_start"],
+        aux_power_w=case["aux_power_w"],
+        aux="case2",
+        ambient_c=case.get("ambient_c"),
+        cabin_setpoint_c=case.get("cabin_setpoint_c"),
+    )
 
 
 @SETTINGS
@@ -131,8 +138,10 @@ def test_regen_off_above_max_soc(rex):
 
 
 def test_more_aux_load_more_energy(rex):
-    e = [evsim.simulate(rex, "udds", aux_power_w=w).summary["battery_energy_wh"]
-         for w in (0.0, 500.0, 1000.0)]
+    e = [
+        evsim.simulate(rex, "udds", aux_power_w=w).summary["battery_energy_wh"]
+        for w in (0.0, 500.0, 1000.0)
+    ]
     assert e[0] < e[1] < e[2]
     # Hand check: 500 W over the 1369 s UDDS is 500*1369/3600 = 190.14 Wh drawn at the
     # terminals; the traction part is unchanged, so the step is that within 1 Wh.
@@ -145,11 +154,20 @@ def test_terminal_voltage_respects_cut_offs(case, v_min, v_max, rex, bev):
     """Power is limited at the cut-off voltages (section 2.2.5): the pack's terminal voltage
     never leaves [N_s*V_min, N_s*V_max], however narrow the window is made."""
     base = rex if case["preset"] == "rex" else bev
-    v = base.with_overrides({"body.mass_kg": case["mass_kg"],
-                             "battery.cell_voltage_min_v": v_min,
-                             "battery.cell_voltage_max_v": v_max})
-    r = evsim.simulate(v, case["cycle"], dt_s=case["dt_s"], soc_start=case["soc_start"],
-                       aux_power_w=case["aux_power_w"])
+    v = base.with_overrides(
+        {
+            "body.mass_kg": case["mass_kg"],
+            "battery.cell_voltage_min_v": v_min,
+            "battery.cell_voltage_max_v": v_max,
+        }
+    )
+    r = evsim.simulate(
+        v,
+        case["cycle"],
+        dt_s=case["dt_s"],
+        soc_start=case["soc_start"],
+        aux_power_w=case["aux_power_w"],
+    )
     n_s = v.battery.cells_series
     volts = r.channel("battery_voltage_v")[:-1]
     current = r.channel("battery_current_a")[:-1]

@@ -81,38 +81,56 @@ def parts(tmp_path_factory) -> dict[str, str]:
 
     def _map(name: str, eta: float) -> str:
         p = d / name
-        p.write_text("torque_nm\\speed_rpm,0,12000\n"
-                     f"-300,{eta},{eta}\n300,{eta},{eta}\n", encoding="utf-8")
+        p.write_text(
+            f"torque_nm\\speed_rpm,0,12000\n-300,{eta},{eta}\n300,{eta},{eta}\n", encoding="utf-8"
+        )
         return str(p)
 
     cell = d / "cell.csv"
     row = f"{CELL_OCV_V},{CELL_R0},{CELL_R1},{CELL_C1}"
     cell.write_text(f"soc,ocv_v,r0_ohm,r1_ohm,c1_f\n0,{row}\n1,{row}\n", encoding="utf-8")
     no_load = d / "no_load.csv"
-    no_load.write_text(f"speed_rpm,loss_w\n0,{NO_LOAD_LOSS_W}\n12000,{NO_LOAD_LOSS_W}\n",
-                       encoding="utf-8")
-    return {"machine": _map("machine.csv", ETA_MACHINE),
-            "inverter": _map("inverter.csv", ETA_INVERTER),
-            "cell": str(cell), "no_load": str(no_load)}
+    no_load.write_text(
+        f"speed_rpm,loss_w\n0,{NO_LOAD_LOSS_W}\n12000,{NO_LOAD_LOSS_W}\n", encoding="utf-8"
+    )
+    return {
+        "machine": _map("machine.csv", ETA_MACHINE),
+        "inverter": _map("inverter.csv", ETA_INVERTER),
+        "cell": str(cell),
+        "no_load": str(no_load),
+    }
 
 
 def flat(vehicle: evsim.Vehicle, parts: dict[str, str], **extra) -> evsim.Vehicle:
     """The vehicle with flat maps, the constant cell and no resistance-temperature table."""
-    ov = {"motor.efficiency_map": parts["machine"],
-          "motor.inverter_efficiency_map": parts["inverter"],
-          "battery.cell_table": parts["cell"],
-          "battery.resistance_temperature_table": None}
+    ov = {
+        "motor.efficiency_map": parts["machine"],
+        "motor.inverter_efficiency_map": parts["inverter"],
+        "battery.cell_table": parts["cell"],
+        "battery.resistance_temperature_table": None,
+    }
     ov.update(extra)
     return vehicle.with_overrides(ov)
 
 
-def drive(vehicle: evsim.Vehicle, time_s, speed_mps, *, grade_pct=None, aux_w=None,
-          dt_s: float = DT, **kwargs):
+def drive(
+    vehicle: evsim.Vehicle,
+    time_s,
+    speed_mps,
+    *,
+    grade_pct=None,
+    aux_w=None,
+    dt_s: float = DT,
+    **kwargs,
+):
     """Simulate a custom cycle; return the result and its time series."""
-    cyc = evsim.Cycle("hand_case", np.asarray(time_s, dtype=float),
-                      np.asarray(speed_mps, dtype=float),
-                      grade_pct=None if grade_pct is None else np.asarray(grade_pct, dtype=float),
-                      aux_power_w=None if aux_w is None else np.asarray(aux_w, dtype=float))
+    cyc = evsim.Cycle(
+        "hand_case",
+        np.asarray(time_s, dtype=float),
+        np.asarray(speed_mps, dtype=float),
+        grade_pct=None if grade_pct is None else np.asarray(grade_pct, dtype=float),
+        aux_power_w=None if aux_w is None else np.asarray(aux_w, dtype=float),
+    )
     res = evsim.simulate(vehicle, cyc, dt_s=dt_s, **kwargs)
     return res, res.to_pandas()
 
@@ -158,20 +176,28 @@ def test_newton_per_step_with_the_rotating_inertia_factor(preset, request):
     # Up, hold, down to a stop: traction, regeneration and friction all act.
     _, df = drive(v, [0, 10, 20, 32, 40], [0, 20, 20, 4, 0])
     s = steps(df)
-    net = (s["tractive_force_n"] - s["regen_force_n"] - s["friction_force_n"]
-           - s["aero_force_n"] - s["rolling_force_n"] - s["grade_force_n"])
+    net = (
+        s["tractive_force_n"]
+        - s["regen_force_n"]
+        - s["friction_force_n"]
+        - s["aero_force_n"]
+        - s["rolling_force_n"]
+        - s["grade_force_n"]
+    )
     scale = np.max(np.abs(s["tractive_force_n"])) + np.max(np.abs(s["friction_force_n"]))
     # Eq 26: the net force accelerates the mass together with its rotating parts.
     np.testing.assert_allclose(delta_m(v) * s["accel_mps2"], net, rtol=0, atol=ROUND * scale)
     # and the speed advances by a*dt (explicit step).
-    np.testing.assert_allclose(s["v1"], s["v0"] + s["accel_mps2"] * DT, rtol=0,
-                               atol=ROUND * 20.0)
+    np.testing.assert_allclose(s["v1"], s["v0"] + s["accel_mps2"] * DT, rtol=0, atol=ROUND * 20.0)
     assert np.any(s["regen_force_n"] > 0) and np.any(s["tractive_force_n"] > 0)
 
 
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(delta=st.floats(1.0, 2.0), mass=st.floats(900.0, 2500.0),
-       speeds=st.lists(st.floats(0.0, 30.0), min_size=3, max_size=20))
+@given(
+    delta=st.floats(1.0, 2.0),
+    mass=st.floats(900.0, 2500.0),
+    speeds=st.lists(st.floats(0.0, 30.0), min_size=3, max_size=20),
+)
 def test_inertia_energy_telescopes_on_any_trace(rex, delta, mass, speeds):
     """Whatever the trace (stops included), the inertia energy is 1/2 delta m (v_end^2 - v_0^2)."""
     v = rex.with_overrides({"body.rotating_inertia_factor": delta, "body.mass_kg": mass})
@@ -195,13 +221,19 @@ def road_load_abc(v: evsim.Vehicle) -> tuple[float, float, float]:
         cd = rl.coastdown
         # The C term follows the air density relative to the one it was corrected to;
         # a run without an ambient temperature uses that same reference density.
-        return (cd.a_lbf * LBF_N, cd.b_lbf_per_mph * LBF_N / MPH_MPS,
-                cd.c_lbf_per_mph2 * LBF_N / MPH_MPS**2)
+        return (
+            cd.a_lbf * LBF_N,
+            cd.b_lbf_per_mph * LBF_N / MPH_MPS,
+            cd.c_lbf_per_mph2 * LBF_N / MPH_MPS**2,
+        )
     # Eq 24 and 28: C_RR = c0 (1 + V/V_s), on the flat; eq 25: 1/2 rho A C_d V^2.
     mg = b.mass_kg * env.gravity_mps2
     c0 = rl.rolling_base_coefficient
-    return (c0 * mg, c0 * mg / rl.rolling_speed_scale_mps,
-            0.5 * env.air_density_kgpm3 * b.frontal_area_m2 * b.drag_coefficient)
+    return (
+        c0 * mg,
+        c0 * mg / rl.rolling_speed_scale_mps,
+        0.5 * env.air_density_kgpm3 * b.frontal_area_m2 * b.drag_coefficient,
+    )
 
 
 def coast_speed(t: np.ndarray, v0: float, a: float, b: float, c: float, m_eff: float):
@@ -219,8 +251,7 @@ def coast_speed(t: np.ndarray, v0: float, a: float, b: float, c: float, m_eff: f
 def test_coast_down_follows_the_road_load_ode(preset, v0, request):
     # With both driver gains at zero no pedal is ever pressed: the car coasts from the
     # schedule's first speed (the rest of the schedule is then irrelevant).
-    v = request.getfixturevalue(preset).with_overrides({"driver.p_gain": 0.0,
-                                                        "driver.i_gain": 0.0})
+    v = request.getfixturevalue(preset).with_overrides({"driver.p_gain": 0.0, "driver.i_gain": 0.0})
     duration = 60.0
     res, df = drive(v, [0.0, duration], [v0, v0])
     assert np.all(col(df, "accel_cmd") == 0.0) and np.all(col(df, "brake_cmd") == 0.0)
@@ -243,16 +274,18 @@ def test_coast_down_follows_the_road_load_ode(preset, v0, request):
     # No energy enters: the kinetic energy given up is the road load's work.
     br = res.breakdown_wh
     assert br["inertia"] == pytest.approx(-(br["aero"] + br["rolling"]), rel=ROUND)
-    assert br["inertia"] * J_PER_WH == pytest.approx(0.5 * m_eff * (sim[-1]**2 - v0**2),
-                                                     rel=ROUND)
+    assert br["inertia"] * J_PER_WH == pytest.approx(
+        0.5 * m_eff * (sim[-1] ** 2 - v0**2), rel=ROUND
+    )
 
 
 # ------------------------------------------------------------- battery (load pulse)
 
 
 def pulse_case(rex, parts, cells_parallel: int, p_pack_w: float, t_on: float, t_end: float):
-    v = flat(rex, parts, **{"battery.cells_parallel": cells_parallel,
-                            "auxiliaries.base_load_w": 0.0})
+    v = flat(
+        rex, parts, **{"battery.cells_parallel": cells_parallel, "auxiliaries.base_load_w": 0.0}
+    )
     # The load is on for the steps that start before t_on (the edge falls within 10 ms).
     t = np.array([0.0, t_on - 0.01, t_on, t_end])
     aux = np.array([p_pack_w, p_pack_w, 0.0, 0.0])
@@ -329,8 +362,7 @@ def test_constant_power_pulse_at_standstill_thevenin_cell(rex, parts, cells_para
     assert eta < 1.0
     soc = col(df, "soc")
     drawn_ah = np.concatenate([[0.0], np.cumsum(i_cell[:-1]) * DT / 3600.0])
-    np.testing.assert_allclose(soc, 0.8 - drawn_ah / eta / bat.cell_capacity_ah, rtol=0,
-                               atol=1e-12)
+    np.testing.assert_allclose(soc, 0.8 - drawn_ah / eta / bat.cell_capacity_ah, rtol=0, atol=1e-12)
     # Hand bracket of the charge drawn: the current lies between the first step's and
     # the steady-state one, I_ss = (V_OC - sqrt(V_OC^2 - 4 (R0+R1) P))/(2 (R0+R1)).
     r_sum = CELL_R0 + CELL_R1
@@ -389,9 +421,11 @@ def test_grade_at_constant_speed(rex, parts, grade_pct):
     late = df.index.to_numpy()[:-1] >= duration - 100.0
     crr = v.road_load.rolling_base_coefficient * (1 + speed / v.road_load.rolling_speed_scale_mps)
     env, body = v.environment, v.body
-    f_road = (crr * m * g * math.cos(alpha) + m * g * math.sin(alpha)
-              + 0.5 * env.air_density_kgpm3 * body.frontal_area_m2 * body.drag_coefficient
-              * speed**2)
+    f_road = (
+        crr * m * g * math.cos(alpha)
+        + m * g * math.sin(alpha)
+        + 0.5 * env.air_density_kgpm3 * body.frontal_area_m2 * body.drag_coefficient * speed**2
+    )
     eta_g = v.transmission.efficiency
     eta_mi = ETA_MACHINE * ETA_INVERTER
     p_wheel = f_road * speed
@@ -449,7 +483,7 @@ def test_driver_reacts_on_the_step_before_the_schedule_moves(rex, t_start):
     assert np.all(accel[:k0] == 0.0)
     assert accel[k0] > 0.0
     speed = col(df, "speed_mps")
-    assert np.all(speed[:k0 + 1] == 0.0) and speed[k0 + 1] > 0.0
+    assert np.all(speed[: k0 + 1] == 0.0) and speed[k0 + 1] > 0.0
     # The first command is P times the next point's speed (the integral adds I e dt).
     p, i = rex.driver.p_gain, rex.driver.i_gain
     first = schedule(tt, vv, k0 + 2)[k0 + 1]
@@ -475,16 +509,18 @@ def test_each_efficiency_once_per_direction(rex, parts, eta_g):
     np.testing.assert_allclose(p_mech, s["motor_torque_nm"] * w_avg, rtol=ROUND, atol=1e-6)
 
     # Traction: wheel force F_T = T G eta_G / r (eq 21), battery side P_el = P_mech / eta.
-    np.testing.assert_allclose(s["tractive_force_n"][trac],
-                               s["motor_torque_nm"][trac] * gear * eta_g / r, rtol=ROUND)
+    np.testing.assert_allclose(
+        s["tractive_force_n"][trac], s["motor_torque_nm"][trac] * gear * eta_g / r, rtol=ROUND
+    )
     np.testing.assert_allclose(p_el[trac], p_mech[trac] / eta_mi, rtol=ROUND)
     wheel_trac = s["tractive_force_n"] * s["v_avg"]
     np.testing.assert_allclose(p_el[trac], wheel_trac[trac] / (eta_g * eta_mi), rtol=ROUND)
 
     # Regeneration: motor torque T = -X_regen r eta_G / G (eq 4 in the direction power
     # flows), P_el = P_mech * eta; the battery gets eta_G * eta of the wheel power.
-    np.testing.assert_allclose(s["motor_torque_nm"][regen],
-                               -s["regen_force_n"][regen] * r * eta_g / gear, rtol=ROUND)
+    np.testing.assert_allclose(
+        s["motor_torque_nm"][regen], -s["regen_force_n"][regen] * r * eta_g / gear, rtol=ROUND
+    )
     np.testing.assert_allclose(p_el[regen], p_mech[regen] * eta_mi, rtol=ROUND)
     wheel_regen = s["regen_force_n"] * s["v_avg"]
     np.testing.assert_allclose(-p_el[regen], wheel_regen[regen] * eta_g * eta_mi, rtol=ROUND)
@@ -493,18 +529,21 @@ def test_each_efficiency_once_per_direction(rex, parts, eta_g):
     e_trac = np.sum(wheel_trac[trac]) * DT
     e_regen = np.sum(wheel_regen[regen]) * DT
     sm, br = res.summary, res.breakdown_wh
-    assert sm["traction_energy_wh"] * J_PER_WH == pytest.approx(e_trac / (eta_g * eta_mi),
-                                                                 rel=ROUND)
-    assert sm["regen_energy_wh"] * J_PER_WH == pytest.approx(e_regen * eta_g * eta_mi,
-                                                              rel=ROUND)
+    assert sm["traction_energy_wh"] * J_PER_WH == pytest.approx(
+        e_trac / (eta_g * eta_mi), rel=ROUND
+    )
+    assert sm["regen_energy_wh"] * J_PER_WH == pytest.approx(e_regen * eta_g * eta_mi, rel=ROUND)
     assert br["transmission_losses"] * J_PER_WH == pytest.approx(
-        e_trac * (1 / eta_g - 1) + e_regen * (1 - eta_g), rel=ROUND)
+        e_trac * (1 / eta_g - 1) + e_regen * (1 - eta_g), rel=ROUND
+    )
     assert br["motor_inverter_losses"] * J_PER_WH == pytest.approx(
-        e_trac / eta_g * (1 / eta_mi - 1) + e_regen * eta_g * (1 - eta_mi), rel=ROUND)
+        e_trac / eta_g * (1 / eta_mi - 1) + e_regen * eta_g * (1 - eta_mi), rel=ROUND
+    )
     # No auxiliary load on the REx in case 1: the battery pays traction less regeneration.
     assert sm["aux_energy_wh"] == 0.0
     assert sm["battery_energy_wh"] == pytest.approx(
-        sm["traction_energy_wh"] - sm["regen_energy_wh"], rel=ROUND)
+        sm["traction_energy_wh"] - sm["regen_energy_wh"], rel=ROUND
+    )
 
 
 def test_coastdown_road_load_adds_only_the_loss_above_no_load(bev, parts):
@@ -524,8 +563,9 @@ def test_coastdown_road_load_adds_only_the_loss_above_no_load(bev, parts):
     above = map_loss[on] > NO_LOAD_LOSS_W
     assert above.any() and (~above).any()
     # The base load is drawn throughout.
-    np.testing.assert_allclose(s["battery_power_w"], p_el + v.auxiliaries.base_load_w,
-                               rtol=ROUND, atol=1e-6)
+    np.testing.assert_allclose(
+        s["battery_power_w"], p_el + v.auxiliaries.base_load_w, rtol=ROUND, atol=1e-6
+    )
 
 
 # --------------------------------------------------- SoC drop and range, by hand
@@ -535,7 +575,8 @@ def cruise_current(v: evsim.Vehicle, speed: float) -> tuple[float, float, float]
     """Pack power [W], first-step and steady cell current [A] of a cruise on the flat."""
     a, b, c = road_load_abc(v)
     p_pack = (a + b * speed + c * speed**2) * speed / (
-        v.transmission.efficiency * ETA_MACHINE * ETA_INVERTER) + v.auxiliaries.base_load_w
+        v.transmission.efficiency * ETA_MACHINE * ETA_INVERTER
+    ) + v.auxiliaries.base_load_w
     p_cell = p_pack / (v.battery.cells_series * v.battery.cells_parallel)
     r_sum = CELL_R0 + CELL_R1
     i0 = (CELL_OCV_V - math.sqrt(CELL_OCV_V**2 - 4 * CELL_R0 * p_cell)) / (2 * CELL_R0)
@@ -571,7 +612,7 @@ def test_soc_drop_and_range_of_a_steady_cruise_by_hand(rex, parts, speed_kmh):
     k_a = int(np.argmax(soc <= soc_steady))
     k_b = int(np.argmax(soc <= bat.soc_min))
     assert soc[k_b] <= bat.soc_min < soc[k_b - 1]
-    dist_km = np.sum(0.5 * (vel[k_a + 1:k_b + 1] + vel[k_a:k_b])) * DT / 1000.0
+    dist_km = np.sum(0.5 * (vel[k_a + 1 : k_b + 1] + vel[k_a:k_b])) * DT / 1000.0
     range_km = speed * (soc_steady - bat.soc_min) / soc_rate / 1000.0
     # Each SoC crossing is resolved to one step (speed x dt = 3 m at most, of 80 km or
     # more); 1e-4 holds both ends.

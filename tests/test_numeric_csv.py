@@ -29,8 +29,12 @@ def _same(a: tuple, b: tuple) -> bool:
 
 # A plain decimal: up to 15 digits in all, optional minus and fraction.
 _plain = st.tuples(st.booleans(), st.integers(1, 8), st.integers(0, 7)).flatmap(
-    lambda t: st.tuples(st.just(t[0]), st.text("0123456789", min_size=t[1], max_size=t[1]),
-                        st.text("0123456789", min_size=t[2], max_size=t[2])))
+    lambda t: st.tuples(
+        st.just(t[0]),
+        st.text("0123456789", min_size=t[1], max_size=t[1]),
+        st.text("0123456789", min_size=t[2], max_size=t[2]),
+    )
+)
 
 
 def _cell(parts: tuple[bool, str, str]) -> str:
@@ -41,15 +45,17 @@ def _cell(parts: tuple[bool, str, str]) -> str:
     return ("-" if neg else "") + s
 
 
-@settings(max_examples=60, deadline=None,
-          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(
+    max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
 @given(rows=st.integers(1, 12), cols=st.integers(1, 5), data=st.data())
 def test_plain_table_reads_the_floats_pandas_reads(tmp_path_factory, rows, cols, data):
     cells = [[_cell(data.draw(_plain)) for _ in range(cols)] for _ in range(rows)]
     header = [f"c{j}" for j in range(cols)]
     p = tmp_path_factory.mktemp("t") / "t.csv"
-    p.write_text(",".join(header) + "\n" + "\n".join(",".join(r) for r in cells) + "\n",
-                 encoding="utf-8")
+    p.write_text(
+        ",".join(header) + "\n" + "\n".join(",".join(r) for r in cells) + "\n", encoding="utf-8"
+    )
     table = read_plain(p)
     assert table is not None and table.header == header and table.rows == rows
     df = pd.read_csv(p)
@@ -57,22 +63,25 @@ def test_plain_table_reads_the_floats_pandas_reads(tmp_path_factory, rows, cols,
         assert np.array_equal(_bits(table.column(name)), _bits(df[name].to_numpy(np.float64)))
 
 
-@pytest.mark.parametrize("text", [
-    "a,b\n1,2\n\n3,4\n",  # blank line
-    "a,b\n1, 2\n",  # space
-    'a,b\n1,"2"\n',  # quotes
-    "a,b\n1,2,3\n",  # ragged
-    "a,b\n1,\n",  # blank cell
-    "a,b\n1,nan\n",  # not a plain number
-    "a,b\n1,1e5\n",  # exponent
-    "a,b\n1,1234567890.1234567\n",  # more than 15 digits
-    "a,b\n1,-0\n",  # integer negative zero
-    "a,a\n1,2\n",  # duplicate names
-    "a,\n1,2\n",  # empty name
-    "\ufeffa,b\n1,2\n",  # byte-order mark
-    "a,b\n",  # header only
-    "",  # empty
-])
+@pytest.mark.parametrize(
+    "text",
+    [
+        "a,b\n1,2\n\n3,4\n",  # blank line
+        "a,b\n1, 2\n",  # space
+        'a,b\n1,"2"\n',  # quotes
+        "a,b\n1,2,3\n",  # ragged
+        "a,b\n1,\n",  # blank cell
+        "a,b\n1,nan\n",  # not a plain number
+        "a,b\n1,1e5\n",  # exponent
+        "a,b\n1,1234567890.1234567\n",  # more than 15 digits
+        "a,b\n1,-0\n",  # integer negative zero
+        "a,a\n1,2\n",  # duplicate names
+        "a,\n1,2\n",  # empty name
+        "\ufeffa,b\n1,2\n",  # byte-order mark
+        "a,b\n",  # header only
+        "",  # empty
+    ],
+)
 def test_anything_else_is_left_to_pandas(tmp_path, text):
     p = tmp_path / "t.csv"
     p.write_text(text, encoding="utf-8")

@@ -58,8 +58,7 @@ def mismatches(live: dict, figures: dict[str, dict[str, float]]) -> list[str]:
         value = float(lookup(live, path))
         tol = half_unit(int(fig["decimals"])) + ROUND_OFF_REL * max(1.0, abs(value))
         if not abs(value - fig["value"]) <= tol:
-            bad.append(f"{path}: now {value!r}, stored {fig['value']} "
-                       f"({fig['decimals']} decimals)")
+            bad.append(f"{path}: now {value!r}, stored {fig['value']} ({fig['decimals']} decimals)")
     return bad
 
 
@@ -93,8 +92,10 @@ def cycles_live(stored) -> dict[str, dict[str, dict[str, float]]]:
         out[preset] = {}
         for name in evsim.list_cycles():
             s = evsim.simulate(v, name, dt_s=dt).summary
-            out[preset][name] = {"consumption_wh_per_km": s["consumption_wh_per_km"],
-                                 "soc_drop": s["soc_start"] - s["soc_end"]}
+            out[preset][name] = {
+                "consumption_wh_per_km": s["consumption_wh_per_km"],
+                "soc_drop": s["soc_start"] - s["soc_end"],
+            }
     return out
 
 
@@ -104,8 +105,16 @@ def cycles_live(stored) -> dict[str, dict[str, dict[str, float]]]:
 def test_stored_file_holds_every_figure(stored):
     paper = stored["paper"]["figures"]
     for case in ("case1", "case2"):
-        for key in ("nedc", "ftp75", "sc03", "us06", "hwfet", "city_fc", "highway_fc",
-                    "combined_fc"):
+        for key in (
+            "nedc",
+            "ftp75",
+            "sc03",
+            "us06",
+            "hwfet",
+            "city_fc",
+            "highway_fc",
+            "combined_fc",
+        ):
             assert f"table4.{case}.{key}" in paper
     for test in ("nedc", "epa"):
         assert f"table5.{test}.case1_error_pct" in paper
@@ -113,9 +122,17 @@ def test_stored_file_holds_every_figure(stored):
     assert {f"table2.{r}.wh_per_km" for r in range(4)} <= set(paper)
     for preset in PRESETS:
         fig = stored["label"][preset]["figures"]
-        for key in ("epa.city_mpge", "epa.highway_mpge", "epa.combined_mpge",
-                    "epa.combined_kwh_per_100mi", "epa.range_mi", "wltp.combined_wh_per_km",
-                    "wltp.range_km", "nedc.wh_per_km", "nedc.range_km"):
+        for key in (
+            "epa.city_mpge",
+            "epa.highway_mpge",
+            "epa.combined_mpge",
+            "epa.combined_kwh_per_100mi",
+            "epa.range_mi",
+            "wltp.combined_wh_per_km",
+            "wltp.range_km",
+            "nedc.wh_per_km",
+            "nedc.range_km",
+        ):
             assert key in fig, (preset, key)
         assert set(stored["cycles"]["presets"][preset]) == set(evsim.list_cycles())
     assert stored["dt_s"] == 0.1
@@ -127,8 +144,7 @@ def test_stored_file_holds_every_figure(stored):
 
 @pytest.mark.parametrize("table", ["table4", "table5", "table2"])
 def test_paper_tables_as_printed(stored, paper_live, table):
-    figures = {k: f for k, f in stored["paper"]["figures"].items()
-               if k.startswith(table + ".")}
+    figures = {k: f for k, f in stored["paper"]["figures"].items() if k.startswith(table + ".")}
     assert figures
     bad = mismatches(paper_live, figures)
     assert not bad, "evsim paper moved:\n" + "\n".join(bad)
@@ -151,8 +167,7 @@ def test_cycle_figures_within_band(stored, cycles_live, preset, quantity):
     for name, fig in stored["cycles"]["presets"][preset].items():
         now, was = cycles_live[preset][name][quantity], fig[quantity]
         if not abs(now - was) <= band * abs(was):
-            bad.append(f"{name}: now {now:.6g}, stored {was:.6g} "
-                       f"({100 * (now / was - 1):+.2f} %)")
+            bad.append(f"{name}: now {now:.6g}, stored {was:.6g} ({100 * (now / was - 1):+.2f} %)")
     assert not bad, f"{preset} {quantity} outside +-{100 * band:g} %:\n" + "\n".join(bad)
 
 
@@ -175,9 +190,16 @@ def _agrees(quoted: str, stored_fig: dict[str, float]) -> bool:
     return gap < half_unit(decimals) + half_unit(int(stored_fig["decimals"])) - 1e-9
 
 
-README_TABLE4_ROWS = {"NEDC": "nedc", "FTP-75": "ftp75", "SC03": "sc03", "US06": "us06",
-                      "HWFET": "hwfet", "EPA City FC": "city_fc",
-                      "EPA Highway FC": "highway_fc", "EPA Combined FC": "combined_fc"}
+README_TABLE4_ROWS = {
+    "NEDC": "nedc",
+    "FTP-75": "ftp75",
+    "SC03": "sc03",
+    "US06": "us06",
+    "HWFET": "hwfet",
+    "EPA City FC": "city_fc",
+    "EPA Highway FC": "highway_fc",
+    "EPA Combined FC": "combined_fc",
+}
 NUM = r"([+-]?\d+(?:\.\d+)?)"
 
 
@@ -192,8 +214,10 @@ def test_readme_table4_quotes_the_stored_figures(stored):
             continue
         key = README_TABLE4_ROWS[m.group(1)]
         seen.add(key)
-        for case, (ours, theirs, diff) in (("case1", m.group(2, 3, 4)),
-                                            ("case2", m.group(5, 6, 7))):
+        for case, (ours, theirs, diff) in (
+            ("case1", m.group(2, 3, 4)),
+            ("case2", m.group(5, 6, 7)),
+        ):
             fig = paper[f"table4.{case}.{key}"]
             assert _agrees(ours, fig), (m.group(1), case, ours, fig)
             # The difference column follows from the stored figure and the paper's.
@@ -207,8 +231,9 @@ def test_readme_tables_5_and_2_quote_the_stored_figures(stored):
     paper = stored["paper"]["figures"]
     m = re.search(rf"NEDC {NUM} % / {NUM} %, EPA combined {NUM} % / {NUM} %", text)
     assert m, "Table 5 sentence not found in README.md"
-    for quoted, key in zip(m.groups(), ("nedc.case1", "nedc.case2", "epa.case1", "epa.case2"),
-                           strict=True):
+    for quoted, key in zip(
+        m.groups(), ("nedc.case1", "nedc.case2", "epa.case1", "epa.case2"), strict=True
+    ):
         assert _agrees(quoted, paper[f"table5.{key}_error_pct"]), (key, quoted)
     m = re.search(rf"\({NUM}[–-]{NUM} Wh/km\)", text)
     assert m, "Table 2 energy range not found in README.md"
@@ -227,22 +252,30 @@ def test_readme_tables_5_and_2_quote_the_stored_figures(stored):
 # docs/range.md, "Against the published figures": row title -> the stored label figures
 # its evsim column quotes, in order.
 RANGE_MD_ROWS = {
-    "BEV, EPA combined (2-cycle)": ("bmw-i3-2014-bev", ["epa.combined_mpge",
-                                                        "epa.combined_kwh_per_100mi"]),
+    "BEV, EPA combined (2-cycle)": (
+        "bmw-i3-2014-bev",
+        ["epa.combined_mpge", "epa.combined_kwh_per_100mi"],
+    ),
     "BEV, EPA city / highway": ("bmw-i3-2014-bev", ["epa.city_mpge", "epa.highway_mpge"]),
-    "BEV, EPA raw city / highway": ("bmw-i3-2014-bev", ["epa.raw_city_mpge",
-                                                        "epa.raw_highway_mpge"]),
-    "BEV, EPA range": ("bmw-i3-2014-bev", ["epa.range_mi", "epa.city_range_mi",
-                                           "epa.highway_range_mi"]),
+    "BEV, EPA raw city / highway": (
+        "bmw-i3-2014-bev",
+        ["epa.raw_city_mpge", "epa.raw_highway_mpge"],
+    ),
+    "BEV, EPA range": (
+        "bmw-i3-2014-bev",
+        ["epa.range_mi", "epa.city_range_mi", "epa.highway_range_mi"],
+    ),
     "BEV, NEDC range": ("bmw-i3-2014-bev", ["nedc.range_km", "nedc.wh_per_km"]),
     "BEV, WLTP class 3b": ("bmw-i3-2014-bev", ["wltp.range_km", "wltp.combined_wh_per_km"]),
     "REx, the paper's 5-cycle (case 2, battery energy)": (
-        "bmw-i3-2014-rex", ["epa_5cycle_paper.combined_wh_per_km",
-                            "epa_5cycle_paper.combined_mpge"]),
-    "REx, EPA 2-cycle (wall energy)": ("bmw-i3-2014-rex", ["epa.combined_mpge",
-                                                           "epa.range_mi"]),
-    "REx, NEDC range": ("bmw-i3-2014-rex", ["nedc.range_km", "nedc.wh_per_km",
-                                            "nedc.battery_wh_per_km"]),
+        "bmw-i3-2014-rex",
+        ["epa_5cycle_paper.combined_wh_per_km", "epa_5cycle_paper.combined_mpge"],
+    ),
+    "REx, EPA 2-cycle (wall energy)": ("bmw-i3-2014-rex", ["epa.combined_mpge", "epa.range_mi"]),
+    "REx, NEDC range": (
+        "bmw-i3-2014-rex",
+        ["nedc.range_km", "nedc.wh_per_km", "nedc.battery_wh_per_km"],
+    ),
 }
 
 

@@ -68,8 +68,7 @@ def comparison(validation):
 
 @pytest.fixture(scope="module")
 def calibration():
-    return calibrate(evsim.load_vehicle(BEV), parse_params("base_load_w"),
-                     load_trips([TRIP_A01]))
+    return calibrate(evsim.load_vehicle(BEV), parse_params("base_load_w"), load_trips([TRIP_A01]))
 
 
 @pytest.fixture(scope="module")
@@ -89,23 +88,83 @@ def paper_result():
 
 #: Each result type: its fixture, the columns its to_pandas() documents, and its panels.
 TYPES = {
-    "result": ({"speed_kmh", "speed_ref_kmh", "battery_power_w", "soc",
-                "battery_energy_wh"}, 3),
+    "result": ({"speed_kmh", "speed_ref_kmh", "battery_power_w", "soc", "battery_energy_wh"}, 3),
     "range_result": ({"speed_kmh", "soc", "battery_energy_wh", "distance_km"}, 1),
     "range_distribution": (set(INPUTS) | {"range_km", "battery_energy_wh", "stop_reason"}, 2),
-    "comparison": ({"speed_kmh_measured", "speed_kmh_simulated", "battery_power_w_measured",
-                    "battery_power_w_simulated", "soc_measured", "soc_simulated"}, 3),
-    "validation": ({"file", "name", "distance_km", "measured_battery_energy_wh",
-                    "simulated_battery_energy_wh", "error_pct"}, 1),
-    "calibration": ({"file", "name", "set", "distance_km", "measured_battery_energy_wh",
-                     "simulated_before_wh", "simulated_after_wh", "error_before_pct",
-                     "error_after_pct"}, 1),
-    "online_estimate": ({"elapsed_fraction", "true_remaining_wh", "history_wh", "model_wh",
-                         "corrected_wh", "correction", "model_error_pct", "scored"}, 2),
-    "label_result": ({"test", "cycle", "label_wh_per_km", "label_range_km", "distance_km",
-                      "wall_wh_per_km", "battery_wh_per_km", "stop_reason"}, 1),
-    "paper_result": ({"label", "case1", "case1_paper", "case1_diff_pct", "case2",
-                      "case2_paper", "case2_diff_pct"}, 1),
+    "comparison": (
+        {
+            "speed_kmh_measured",
+            "speed_kmh_simulated",
+            "battery_power_w_measured",
+            "battery_power_w_simulated",
+            "soc_measured",
+            "soc_simulated",
+        },
+        3,
+    ),
+    "validation": (
+        {
+            "file",
+            "name",
+            "distance_km",
+            "measured_battery_energy_wh",
+            "simulated_battery_energy_wh",
+            "error_pct",
+        },
+        1,
+    ),
+    "calibration": (
+        {
+            "file",
+            "name",
+            "set",
+            "distance_km",
+            "measured_battery_energy_wh",
+            "simulated_before_wh",
+            "simulated_after_wh",
+            "error_before_pct",
+            "error_after_pct",
+        },
+        1,
+    ),
+    "online_estimate": (
+        {
+            "elapsed_fraction",
+            "true_remaining_wh",
+            "history_wh",
+            "model_wh",
+            "corrected_wh",
+            "correction",
+            "model_error_pct",
+            "scored",
+        },
+        2,
+    ),
+    "label_result": (
+        {
+            "test",
+            "cycle",
+            "label_wh_per_km",
+            "label_range_km",
+            "distance_km",
+            "wall_wh_per_km",
+            "battery_wh_per_km",
+            "stop_reason",
+        },
+        1,
+    ),
+    "paper_result": (
+        {
+            "label",
+            "case1",
+            "case1_paper",
+            "case1_diff_pct",
+            "case2",
+            "case2_paper",
+            "case2_diff_pct",
+        },
+        1,
+    ),
 }
 NAMES = sorted(TYPES)
 
@@ -220,21 +279,40 @@ def test_no_module_uses_pyplot_or_sets_the_backend():
             assert not any("pyplot" in n for n in names), path
             if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute):
                 owner = node.func.value
-                assert not (node.func.attr == "use" and isinstance(owner, ast.Name)
-                            and owner.id == "matplotlib"), path
+                assert not (
+                    node.func.attr == "use"
+                    and isinstance(owner, ast.Name)
+                    and owner.id == "matplotlib"
+                ), path
 
 
 # ------------------------------------------------------------------ json_ready
 
 
 def test_json_ready_makes_values_plain():
-    data = {"nan": math.nan, "inf": -math.inf, "np_float": np.float64(1.5),
-            "np_int": np.int64(3), "np_bool": np.bool_(True), "array": np.array([1.0, np.nan]),
-            "tuple": (1, "a"), 2: Path("x/y"), "nested": {"deep": [np.float32(0.5)]}}
+    data = {
+        "nan": math.nan,
+        "inf": -math.inf,
+        "np_float": np.float64(1.5),
+        "np_int": np.int64(3),
+        "np_bool": np.bool_(True),
+        "array": np.array([1.0, np.nan]),
+        "tuple": (1, "a"),
+        2: Path("x/y"),
+        "nested": {"deep": [np.float32(0.5)]},
+    }
     out = json_ready(data)
-    assert out == {"nan": None, "inf": None, "np_float": 1.5, "np_int": 3, "np_bool": True,
-                   "array": [1.0, None], "tuple": [1, "a"], "2": str(Path("x/y")),
-                   "nested": {"deep": [0.5]}}
+    assert out == {
+        "nan": None,
+        "inf": None,
+        "np_float": 1.5,
+        "np_int": 3,
+        "np_bool": True,
+        "array": [1.0, None],
+        "tuple": [1, "a"],
+        "2": str(Path("x/y")),
+        "nested": {"deep": [0.5]},
+    }
     assert _plain(out)
     with pytest.raises(TypeError):
         json_ready({"x": object()})
@@ -252,12 +330,23 @@ def _cli(capsys, *argv: str) -> str:
 def test_run_text_and_json_are_the_result(result, capsys):
     assert _cli(capsys, "run", "--cycle", "udds") == result.format() + "\n"
     assert _cli(capsys, "run", "--cycle", "udds", "--json") == (
-        json.dumps(result.summary, indent=2) + "\n")
+        json.dumps(result.summary, indent=2) + "\n"
+    )
 
 
 def test_range_text_is_the_result(range_distribution, capsys):
-    out = _cli(capsys, "range", "--cycle", "hwfet", "--samples", str(SAMPLES), "--seed", "1",
-               "--soc-start", str(SOC_LOW))
+    out = _cli(
+        capsys,
+        "range",
+        "--cycle",
+        "hwfet",
+        "--samples",
+        str(SAMPLES),
+        "--seed",
+        "1",
+        "--soc-start",
+        str(SOC_LOW),
+    )
 
     def steady(text: str) -> list[str]:  # the wall time and threads vary from run to run
         return [ln for ln in text.splitlines() if not ln.strip().startswith("wall time")]
@@ -277,7 +366,8 @@ def test_range_result_text_is_the_point_estimate_of_range(range_result):
 def test_validate_text_and_json_are_the_result(validation, capsys):
     assert _cli(capsys, "validate", TRIP_A01) == validation.format() + "\n"
     assert _cli(capsys, "validate", TRIP_A01, "--json") == (
-        json.dumps(validation.summary, indent=2) + "\n")
+        json.dumps(validation.summary, indent=2) + "\n"
+    )
     assert set(validation.summary) == {"vehicle", "files", "summary"}
 
 
@@ -288,31 +378,42 @@ def test_comparison_text_is_its_line_of_the_table(comparison, validation):
 
 def test_calibrate_text_and_json_are_the_result(calibration, capsys, tmp_path):
     out_file = tmp_path / "fit.yaml"
-    out = _cli(capsys, "calibrate", TRIP_A01, "--params", "base_load_w", "--out",
-               str(out_file))
+    out = _cli(capsys, "calibrate", TRIP_A01, "--params", "base_load_w", "--out", str(out_file))
     assert out == calibration.format() + f"\ncalibrated vehicle written to {out_file}\n"
-    js = json.loads(_cli(capsys, "calibrate", TRIP_A01, "--params", "base_load_w", "--out",
-                         str(out_file), "--json"))
+    js = json.loads(
+        _cli(
+            capsys,
+            "calibrate",
+            TRIP_A01,
+            "--params",
+            "base_load_w",
+            "--out",
+            str(out_file),
+            "--json",
+        )
+    )
     assert js == {**calibration.summary, "output": str(out_file)}
 
 
 def test_estimate_text_and_json_are_the_result(online_estimate, capsys):
-    assert _cli(capsys, "estimate", TRIP_A01, "--every", "30") == (
-        online_estimate.format() + "\n")
+    assert _cli(capsys, "estimate", TRIP_A01, "--every", "30") == (online_estimate.format() + "\n")
     assert _cli(capsys, "estimate", TRIP_A01, "--every", "30", "--json") == (
-        json.dumps(online_estimate.summary, indent=2) + "\n")
+        json.dumps(online_estimate.summary, indent=2) + "\n"
+    )
 
 
 def test_label_text_and_json_are_the_result(label_result, capsys):
     assert _cli(capsys, "label", "--dt", str(DT_COARSE)) == label_result.format() + "\n"
     assert _cli(capsys, "label", "--dt", str(DT_COARSE), "--json") == (
-        json.dumps(label_result.summary, indent=2) + "\n")
+        json.dumps(label_result.summary, indent=2) + "\n"
+    )
 
 
 def test_paper_text_and_json_are_the_result(paper_result, capsys):
     assert _cli(capsys, "paper", "--dt", str(DT_COARSE)) == paper_result.format() + "\n"
     assert _cli(capsys, "paper", "--dt", str(DT_COARSE), "--json") == (
-        json.dumps(paper_result.summary, indent=2) + "\n")
+        json.dumps(paper_result.summary, indent=2) + "\n"
+    )
 
 
 # ------------------------------------------------------------------ label and paper as dicts
@@ -336,9 +437,11 @@ def test_label_table_matches_the_report(label_result):
     assert df.loc["nedc", "label_range_km"] == s["nedc"]["range_km"]
     # kWh/100 mi -> Wh/km: x 10 000 / 1609.344; mi -> km: x 1.609344.
     assert df.loc["udds", "label_wh_per_km"] == pytest.approx(
-        s["epa"]["city_kwh_per_100mi"] * 1e4 / 1609.344, rel=1e-12)
+        s["epa"]["city_kwh_per_100mi"] * 1e4 / 1609.344, rel=1e-12
+    )
     assert df.loc["hwfet", "label_range_km"] == pytest.approx(
-        s["epa"]["highway_range_mi"] * 1.609344, rel=1e-12)
+        s["epa"]["highway_range_mi"] * 1.609344, rel=1e-12
+    )
 
 
 def test_paper_table_is_table4_beside_the_paper(paper_result):
@@ -348,4 +451,5 @@ def test_paper_table_is_table4_beside_the_paper(paper_result):
     assert df.loc["us06", "case2"] == t4["case2"]["us06"]
     assert df.loc["us06", "case2_paper"] == 201.93  # the paper's Table 4
     assert df.loc["us06", "case2_diff_pct"] == pytest.approx(
-        100.0 * (t4["case2"]["us06"] / 201.93 - 1.0), rel=1e-12)
+        100.0 * (t4["case2"]["us06"] / 201.93 - 1.0), rel=1e-12
+    )

@@ -71,16 +71,27 @@ def test_consumption_per_mile():
 
 
 #: The numbers that define a conversion, as they would be written again elsewhere.
-DEFINING_NUMBERS = {"4.4482216152605": "lbf in N", "0.44704": "mph in m/s",
-                    "1609.344": "mile in m", "1.609344": "mile in km"}
+DEFINING_NUMBERS = {
+    "4.4482216152605": "lbf in N",
+    "0.44704": "mph in m/s",
+    "1609.344": "mile in m",
+    "1.609344": "mile in km",
+}
 
 
 def _code_tokens(path: Path) -> list[tokenize.TokenInfo]:
     """The tokens of a module that are code (no strings, no comments)."""
     with path.open("rb") as f:
         toks = list(tokenize.tokenize(f.readline))
-    skip = {tokenize.STRING, tokenize.COMMENT, tokenize.NL, tokenize.NEWLINE, tokenize.INDENT,
-            tokenize.DEDENT, tokenize.ENCODING}
+    skip = {
+        tokenize.STRING,
+        tokenize.COMMENT,
+        tokenize.NL,
+        tokenize.NEWLINE,
+        tokenize.INDENT,
+        tokenize.DEDENT,
+        tokenize.ENCODING,
+    }
     return [t for t in toks if t.type not in skip]
 
 
@@ -98,7 +109,7 @@ def test_each_conversion_is_defined_once():
         for i, t in enumerate(toks):
             if t.type == tokenize.NUMBER and t.string in DEFINING_NUMBERS:
                 hits.append(f"{rel}:{t.start[0]}: {DEFINING_NUMBERS[t.string]}")
-            near = [x.string for x in toks[i:i + 3]]
+            near = [x.string for x in toks[i : i + 3]]
             if t.string == "pi" and near[1:2] == ["/"] and near[2:3] in (["30"], ["30.0"]):
                 hits.append(f"{rel}:{t.start[0]}: rpm in rad/s")
     assert not hits, "conversions written outside evsim.units:\n" + "\n".join(hits)

@@ -337,19 +337,28 @@ def build_drive_tables(shared: Path, out: Path) -> None:
     for name, eta in (("motor", eta_m), ("inverter", eta_i)):
         floor = eta <= EFFICIENCY_FLOOR
         rows = sorted({int(TORQUE_GRID_NM[i]) for i in np.flatnonzero(floor.any(axis=1))})
-        print(f"{name}: {int(floor.sum())} points at the {EFFICIENCY_FLOOR} floor, "
-              f"in the rows T = {rows} Nm")
+        print(
+            f"{name}: {int(floor.sum())} points at the {EFFICIENCY_FLOOR} floor, "
+            f"in the rows T = {rows} Nm"
+        )
 
     # No-load loss: the zero-torque row of the scaled loss shares.
     i0 = TORQUE_GRID_NM.tolist().index(0)
-    no_load = (MOTOR_LOSS_FRACTION * MOTOR_LOSS_SCALE
-               + INVERTER_LOSS_FRACTION * INVERTER_LOSS_SCALE) * loss[i0]
+    no_load = (
+        MOTOR_LOSS_FRACTION * MOTOR_LOSS_SCALE + INVERTER_LOSS_FRACTION * INVERTER_LOSS_SCALE
+    ) * loss[i0]
     if np.any(no_load < 0) or no_load[0] != 0.0:
         raise ValueError("no-load loss must be >= 0 and zero at standstill")
-    print("no-load loss: " + ", ".join(f"{n} rpm {w:.0f} W" for n, w in
-                                       zip(SPEED_GRID_RPM[::8], no_load[::8], strict=True)))
-    write_csv(pd.DataFrame({"speed_rpm": SPEED_GRID_RPM, "loss_w": round_sig(no_load)}),
-              out / "i3_drive_no_load_loss.csv")
+    print(
+        "no-load loss: "
+        + ", ".join(
+            f"{n} rpm {w:.0f} W" for n, w in zip(SPEED_GRID_RPM[::8], no_load[::8], strict=True)
+        )
+    )
+    write_csv(
+        pd.DataFrame({"speed_rpm": SPEED_GRID_RPM, "loss_w": round_sig(no_load)}),
+        out / "i3_drive_no_load_loss.csv",
+    )
 
     label = "torque_nm\\speed_rpm"
     write_csv(efficiency_frame(eta_m), out / "i3_motor_efficiency.csv", index_label=label)

@@ -21,16 +21,20 @@ def main() -> None:
     args = ap.parse_args()
     car = evsim.load_vehicle(args.vehicle)
     print(f"vehicle {car.name}, dt = {args.dt} s")
-    print("| cycle | forward [Wh/km] | backward [Wh/km] | backward - forward | forward max speed "
-          "error [km/h] | forward outside band [s] | backward short of trace [s] |")
+    print(
+        "| cycle | forward [Wh/km] | backward [Wh/km] | backward - forward | forward max speed "
+        "error [km/h] | forward outside band [s] | backward short of trace [s] |"
+    )
     print("|---|---|---|---|---|---|---|")
     for name in evsim.list_cycles():
         fwd = evsim.simulate(car, name, dt_s=args.dt).summary
         bwd = evsim.simulate(car, name, dt_s=args.dt, mode="backward").summary
         diff = 100.0 * (bwd["battery_energy_wh"] / fwd["battery_energy_wh"] - 1.0)
-        print(f"| {name} | {fwd['consumption_wh_per_km']:.2f} | {bwd['consumption_wh_per_km']:.2f}"
-              f" | {diff:+.2f} % | {fwd['max_speed_error_kmh']:.2f} | "
-              f"{fwd['speed_tolerance_violation_s']:.1f} | {bwd['trace_short_s']:.1f} |")
+        print(
+            f"| {name} | {fwd['consumption_wh_per_km']:.2f} | {bwd['consumption_wh_per_km']:.2f}"
+            f" | {diff:+.2f} % | {fwd['max_speed_error_kmh']:.2f} | "
+            f"{fwd['speed_tolerance_violation_s']:.1f} | {bwd['trace_short_s']:.1f} |"
+        )
 
 
 if __name__ == "__main__":

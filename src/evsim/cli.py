@@ -60,11 +60,14 @@ def _parse_set(items: list[str]) -> dict[str, Any]:
 def _parse_coastdown(text: str) -> dict[str, Any]:
     parts = text.split(",")
     if len(parts) != 3:
-        raise EvsimInputError("expected A,B,C (lbf, lbf/mph, lbf/mph^2)", field="--coastdown-lbf",
-                              value=text)
+        raise EvsimInputError(
+            "expected A,B,C (lbf, lbf/mph, lbf/mph^2)", field="--coastdown-lbf", value=text
+        )
     a, b, c = (_float_arg(p, "--coastdown-lbf") for p in parts)
-    return {"road_load.model": "coastdown",
-            "road_load.coastdown": {"a_lbf": a, "b_lbf_per_mph": b, "c_lbf_per_mph2": c}}
+    return {
+        "road_load.model": "coastdown",
+        "road_load.coastdown": {"a_lbf": a, "b_lbf_per_mph": b, "c_lbf_per_mph2": c},
+    }
 
 
 PLOT_FORMATS = ("png", "pdf", "svg", "jpg", "jpeg", "eps", "ps", "tif", "tiff", "webp")
@@ -82,8 +85,12 @@ def _check_output(path: str, what: str, formats: tuple[str, ...] | None = None) 
     if formats is not None:
         fmt = fmt or "png"
         if fmt not in formats:
-            raise EvsimInputError(f"unsupported plot format (use one of {', '.join(formats)})",
-                                  source=path, field=what, value=target.suffix)
+            raise EvsimInputError(
+                f"unsupported plot format (use one of {', '.join(formats)})",
+                source=path,
+                field=what,
+                value=target.suffix,
+            )
     return fmt
 
 
@@ -163,8 +170,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
     opts = _run_options(args)
     if args.trace:
         if opts.record == "summary":
-            raise EvsimInputError("a trace needs the full record", field="--record",
-                                  value="summary")
+            raise EvsimInputError(
+                "a trace needs the full record", field="--record", value="summary"
+            )
         _check_output(args.trace, "--trace")
     plot_fmt = _check_output(args.plot, "--plot", PLOT_FORMATS) if args.plot else ""
     if args.plot and opts.record == "summary":
@@ -172,8 +180,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     res = simulate(vehicle, args.cycle, opts)
     outputs: list[tuple[str, Callable[[str], None]]] = []
     if args.trace:
-        outputs.append((args.trace,
-                        lambda p: res.to_pandas().to_csv(p, float_format="%.6g")))
+        outputs.append((args.trace, lambda p: res.to_pandas().to_csv(p, float_format="%.6g")))
     if args.plot:
         outputs.append((args.plot, lambda p: res.plot(p, fmt=plot_fmt)))
     _write_all_or_none(outputs)
@@ -190,8 +197,9 @@ def _parse_phases(text: str | None) -> list[int] | None:
         try:
             out.append(int(part))
         except ValueError:
-            raise EvsimInputError("expected phase numbers like 1 or 1,2,3", field="--phases",
-                                  value=text) from None
+            raise EvsimInputError(
+                "expected phase numbers like 1 or 1,2,3", field="--phases", value=text
+            ) from None
     return out
 
 
@@ -208,8 +216,9 @@ def _cmd_validate(args: argparse.Namespace) -> int:
             raise EvsimInputError("not a folder", source=args.plot_dir, field="--plot-dir")
         parent = plot_dir.parent if str(plot_dir.parent) else Path(".")
         if not parent.is_dir():
-            raise EvsimInputError("its parent folder does not exist", source=args.plot_dir,
-                                  field="--plot-dir")
+            raise EvsimInputError(
+                "its parent folder does not exist", source=args.plot_dir, field="--plot-dir"
+            )
     trips = load_trips(args.files, phases)
     comps = compare(vehicle, trips, opts)
     if plot_dir is not None:
@@ -217,9 +226,12 @@ def _cmd_validate(args: argparse.Namespace) -> int:
         plot_dir.mkdir(exist_ok=True)
         names = _unique_stems([c.trip.name for c in comps])
         try:
-            _write_all_or_none([(str(plot_dir / f"{n}.png"),
-                                 lambda p, c=c: c.plot(p, fmt="png"))
-                                for n, c in zip(names, comps, strict=True)])
+            _write_all_or_none(
+                [
+                    (str(plot_dir / f"{n}.png"), lambda p, c=c: c.plot(p, fmt="png"))
+                    for n, c in zip(names, comps, strict=True)
+                ]
+            )
         except BaseException:
             if created:
                 shutil.rmtree(plot_dir, ignore_errors=True)
@@ -251,8 +263,13 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
     fit = load_trips(args.files, phases)
     holdout = load_trips(args.holdout or [], phases)
     res = calibrate(base, params, fit, holdout, opts)
-    text = calibrated_vehicle_yaml(res, args.vehicle, _vehicle_overrides(args),
-                                   [t.source for t in fit], [t.source for t in holdout])
+    text = calibrated_vehicle_yaml(
+        res,
+        args.vehicle,
+        _vehicle_overrides(args),
+        [t.source for t in fit],
+        [t.source for t in holdout],
+    )
 
     def _write(p: str) -> None:
         Path(p).write_text(text, encoding="utf-8")
@@ -305,12 +322,14 @@ def _cmd_range(args: argparse.Namespace) -> int:
         _check_output(args.samples_csv, "--samples-csv")
     plot_fmt = _check_output(args.plot, "--plot", PLOT_FORMATS) if args.plot else ""
     spec = load_uncertainty(args.uncertainty).scaled(spread)
-    rd = range_uncertainty(vehicle, args.cycle, _run_options(args), samples=samples, seed=seed,
-                           spec=spec)
+    rd = range_uncertainty(
+        vehicle, args.cycle, _run_options(args), samples=samples, seed=seed, spec=spec
+    )
     outputs: list[tuple[str, Callable[[str], None]]] = []
     if args.samples_csv:
-        outputs.append((args.samples_csv,
-                        lambda p: rd.to_pandas().to_csv(p, index=False, float_format="%.6g")))
+        outputs.append(
+            (args.samples_csv, lambda p: rd.to_pandas().to_csv(p, index=False, float_format="%.6g"))
+        )
     if args.plot:
         outputs.append((args.plot, lambda p: rd.plot(p, fmt=plot_fmt)))
     _write_all_or_none(outputs)
@@ -331,16 +350,25 @@ def _cmd_cycles(args: argparse.Namespace) -> int:
     rows = []
     for name in STANDARD_CYCLES:
         c = load_cycle(name)
-        rows.append({"name": name, "title": c.title, "duration_s": c.duration_s,
-                     "distance_km": c.distance_km, "max_speed_kmh": c.max_speed_kmh,
-                     "source": c.source})
+        rows.append(
+            {
+                "name": name,
+                "title": c.title,
+                "duration_s": c.duration_s,
+                "distance_km": c.distance_km,
+                "max_speed_kmh": c.max_speed_kmh,
+                "source": c.source,
+            }
+        )
     if args.json:
         print(json.dumps(rows, indent=2))
         return 0
     print(f"{'name':<21s}{'duration s':>11s}{'distance km':>13s}{'top km/h':>10s}  source")
     for r in rows:
-        print(f"{r['name']:<21s}{r['duration_s']:>11.0f}{r['distance_km']:>13.3f}"
-              f"{r['max_speed_kmh']:>10.1f}  {r['source']}")
+        print(
+            f"{r['name']:<21s}{r['duration_s']:>11.0f}{r['distance_km']:>13.3f}"
+            f"{r['max_speed_kmh']:>10.1f}  {r['source']}"
+        )
     return 0
 
 
@@ -350,8 +378,15 @@ def _cmd_vehicles(args: argparse.Namespace) -> int:
     rows = []
     for name in list_presets():
         v = load_vehicle(name)
-        rows.append({"name": name, "mass_kg": v.body.mass_kg, "road_load": v.road_load.model,
-                     "description": " ".join(v.description.split()), "source": v.reference})
+        rows.append(
+            {
+                "name": name,
+                "mass_kg": v.body.mass_kg,
+                "road_load": v.road_load.model,
+                "description": " ".join(v.description.split()),
+                "source": v.reference,
+            }
+        )
     if args.json:
         print(json.dumps(rows, indent=2))
         return 0
@@ -362,27 +397,47 @@ def _cmd_vehicles(args: argparse.Namespace) -> int:
 
 
 def _add_vehicle_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--set", action="append", metavar="dotted.param=value",
-                   help="override a vehicle parameter (repeatable)")
-    p.add_argument("--coastdown-lbf", metavar="A,B,C",
-                   help="road load F = A + B v + C v^2 in lbf, lbf/mph, lbf/mph^2")
+    p.add_argument(
+        "--set",
+        action="append",
+        metavar="dotted.param=value",
+        help="override a vehicle parameter (repeatable)",
+    )
+    p.add_argument(
+        "--coastdown-lbf",
+        metavar="A,B,C",
+        help="road load F = A + B v + C v^2 in lbf, lbf/mph, lbf/mph^2",
+    )
     p.add_argument("--test-mass-kg", default=None, help="simulated vehicle mass, kg")
 
 
 def _add_condition_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--ambient-c", default=None,
-                   help="ambient temperature in degC (when the file has no ambient_c)")
-    p.add_argument("--cabin-setpoint-c", default=None,
-                   help="cabin set point in degC: switches the climate-control model on")
-    p.add_argument("--hvac", choices=("auto", "off"), default="auto",
-                   help="off: no modelled climate control (measured HVAC power given as "
-                   "aux_power_w)")
+    p.add_argument(
+        "--ambient-c",
+        default=None,
+        help="ambient temperature in degC (when the file has no ambient_c)",
+    )
+    p.add_argument(
+        "--cabin-setpoint-c",
+        default=None,
+        help="cabin set point in degC: switches the climate-control model on",
+    )
+    p.add_argument(
+        "--hvac",
+        choices=("auto", "off"),
+        default="auto",
+        help="off: no modelled climate control (measured HVAC power given as aux_power_w)",
+    )
 
 
 def _add_measured_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--dt", default="0.1", help="time step in s (default 0.1)")
-    p.add_argument("--phases", default=None, metavar="N[,N...]",
-                   help="ANL D3 test phases to keep (default: all)")
+    p.add_argument(
+        "--phases",
+        default=None,
+        metavar="N[,N...]",
+        help="ANL D3 test phases to keep (default: all)",
+    )
     _add_condition_options(p)
 
 
@@ -398,26 +453,43 @@ def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``evsim`` command."""
     from ._version import __version__
 
-    p = _Parser(prog="evsim", description="Forward-looking EV energy "
-                "simulation (Miri, Fotouhi & Ewin 2021).")
+    p = _Parser(
+        prog="evsim",
+        description="Forward-looking EV energy simulation (Miri, Fotouhi & Ewin 2021).",
+    )
     p.add_argument("--version", action="version", version=f"evsim {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
 
     r = sub.add_parser("run", help="simulate a vehicle on a drive cycle")
     r.add_argument("--vehicle", default="bmw-i3-2014-rex", help="preset name or vehicle file")
-    r.add_argument("--cycle", required=True,
-                   help="shipped cycle name, or a file: cycle/generic CSV, TUM, ANL D3, GPX")
+    r.add_argument(
+        "--cycle",
+        required=True,
+        help="shipped cycle name, or a file: cycle/generic CSV, TUM, ANL D3, GPX",
+    )
     r.add_argument("--dt", default="0.1", help="time step in s (default 0.1)")
-    r.add_argument("--aux", default="none",
-                   help="none | case2 | comma-separated device names of the paper's Table 3")
-    r.add_argument("--aux-power-w", default="0",
-                   help="extra constant load drawn from the HV battery, W")
+    r.add_argument(
+        "--aux",
+        default="none",
+        help="none | case2 | comma-separated device names of the paper's Table 3",
+    )
+    r.add_argument(
+        "--aux-power-w", default="0", help="extra constant load drawn from the HV battery, W"
+    )
     r.add_argument("--soc-start", default=None, help="initial state of charge, 0..1")
-    r.add_argument("--mode", choices=("forward", "backward"), default="forward",
-                   help="forward: a PI driver follows the trace (the paper's model); "
-                   "backward: the speed is the trace and the wheel force comes from it")
-    r.add_argument("--record", choices=("full", "summary"), default="full",
-                   help="summary: keep no time series (faster; no --trace or --plot)")
+    r.add_argument(
+        "--mode",
+        choices=("forward", "backward"),
+        default="forward",
+        help="forward: a PI driver follows the trace (the paper's model); "
+        "backward: the speed is the trace and the wheel force comes from it",
+    )
+    r.add_argument(
+        "--record",
+        choices=("full", "summary"),
+        default="full",
+        help="summary: keep no time series (faster; no --trace or --plot)",
+    )
     _add_vehicle_options(r)
     _add_condition_options(r)
     r.add_argument("--json", action="store_true", help="print the summary as JSON")
@@ -425,77 +497,131 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--plot", metavar="OUT.png", help="write a plot of speed, power and SoC")
     r.set_defaults(func=_cmd_run)
 
-    va = sub.add_parser("validate", help="simulate measured trips or dyno tests and compare "
-                        "the battery energy with the measured one")
-    va.add_argument("files", nargs="+", metavar="FILE",
-                    help="measured files: TUM trip, ANL D3 test, generic CSV (optionally .gz)")
+    va = sub.add_parser(
+        "validate",
+        help="simulate measured trips or dyno tests and compare "
+        "the battery energy with the measured one",
+    )
+    va.add_argument(
+        "files",
+        nargs="+",
+        metavar="FILE",
+        help="measured files: TUM trip, ANL D3 test, generic CSV (optionally .gz)",
+    )
     va.add_argument("--vehicle", default="bmw-i3-2014-bev", help="preset name or vehicle file")
     _add_vehicle_options(va)
     _add_measured_options(va)
     va.add_argument("--json", action="store_true", help="print the comparison as JSON")
-    va.add_argument("--plot-dir", metavar="DIR",
-                    help="write an overlay plot (speed, battery power, SoC) per file here")
+    va.add_argument(
+        "--plot-dir",
+        metavar="DIR",
+        help="write an overlay plot (speed, battery power, SoC) per file here",
+    )
     va.set_defaults(func=_cmd_validate)
 
     ca = sub.add_parser("calibrate", help="fit vehicle parameters to measured files")
     ca.add_argument("files", nargs="+", metavar="FILE", help="measured files to fit on")
-    ca.add_argument("--params", required=True, metavar="NAME,...",
-                    help="parameters to fit: base_load_w, rolling_scale, aero_scale, "
-                    "loss_scale, transmission_efficiency, mass_kg")
-    ca.add_argument("--holdout", nargs="+", metavar="FILE",
-                    help="measured files to report on, not fitted (give it after the files to fit)")
+    ca.add_argument(
+        "--params",
+        required=True,
+        metavar="NAME,...",
+        help="parameters to fit: base_load_w, rolling_scale, aero_scale, "
+        "loss_scale, transmission_efficiency, mass_kg",
+    )
+    ca.add_argument(
+        "--holdout",
+        nargs="+",
+        metavar="FILE",
+        help="measured files to report on, not fitted (give it after the files to fit)",
+    )
     ca.add_argument("--vehicle", default="bmw-i3-2014-bev", help="preset name or vehicle file")
-    ca.add_argument("--out", metavar="OUT.yaml",
-                    help="calibrated vehicle file (default: <vehicle>-calibrated.yaml)")
+    ca.add_argument(
+        "--out",
+        metavar="OUT.yaml",
+        help="calibrated vehicle file (default: <vehicle>-calibrated.yaml)",
+    )
     _add_vehicle_options(ca)
     _add_measured_options(ca)
     ca.add_argument("--json", action="store_true", help="print the fit report as JSON")
     ca.set_defaults(func=_cmd_calibrate)
 
-    es = sub.add_parser("estimate", help="replay a measured trip and estimate the energy it "
-                        "still needs at each moment (history, model, corrected model)")
-    es.add_argument("file", metavar="FILE",
-                    help="measured trip with battery power: TUM trip, ANL D3 test, generic CSV")
+    es = sub.add_parser(
+        "estimate",
+        help="replay a measured trip and estimate the energy it "
+        "still needs at each moment (history, model, corrected model)",
+    )
+    es.add_argument(
+        "file",
+        metavar="FILE",
+        help="measured trip with battery power: TUM trip, ANL D3 test, generic CSV",
+    )
     es.add_argument("--vehicle", default="bmw-i3-2014-bev", help="preset name or vehicle file")
-    es.add_argument("--every", default="1", metavar="S",
-                    help="estimate every S seconds of the trip (default 1)")
+    es.add_argument(
+        "--every", default="1", metavar="S", help="estimate every S seconds of the trip (default 1)"
+    )
     _add_vehicle_options(es)
     _add_measured_options(es)
     es.add_argument("--json", action="store_true", help="print the scores as JSON")
-    es.add_argument("--plot", metavar="OUT.png",
-                    help="write a plot of the remaining energy, true and estimated, and the "
-                    "errors")
+    es.add_argument(
+        "--plot",
+        metavar="OUT.png",
+        help="write a plot of the remaining energy, true and estimated, and the errors",
+    )
     es.set_defaults(func=_cmd_estimate)
 
-    rg = sub.add_parser("range", help="range to depletion on a cycle or trip, with a Monte "
-                        "Carlo band (P10/P50/P90)")
+    rg = sub.add_parser(
+        "range", help="range to depletion on a cycle or trip, with a Monte Carlo band (P10/P50/P90)"
+    )
     rg.add_argument("--vehicle", default="bmw-i3-2014-bev", help="preset name or vehicle file")
-    rg.add_argument("--cycle", required=True,
-                    help="shipped cycle name, or a file: cycle/generic CSV, TUM, ANL D3, GPX")
-    rg.add_argument("--soc-start", default=None,
-                    help="start state of charge, 0..1 (default: full charge, battery.soc_full)")
-    rg.add_argument("--aux", default="none",
-                    help="none | case2 | comma-separated device names of the paper's Table 3")
-    rg.add_argument("--aux-power-w", default="0",
-                    help="nominal extra load drawn from the HV battery, W")
+    rg.add_argument(
+        "--cycle",
+        required=True,
+        help="shipped cycle name, or a file: cycle/generic CSV, TUM, ANL D3, GPX",
+    )
+    rg.add_argument(
+        "--soc-start",
+        default=None,
+        help="start state of charge, 0..1 (default: full charge, battery.soc_full)",
+    )
+    rg.add_argument(
+        "--aux",
+        default="none",
+        help="none | case2 | comma-separated device names of the paper's Table 3",
+    )
+    rg.add_argument(
+        "--aux-power-w", default="0", help="nominal extra load drawn from the HV battery, W"
+    )
     rg.add_argument("--samples", default="1000", help="Monte Carlo samples (0: point only)")
     rg.add_argument("--seed", default=None, help="random seed, for a reproducible band")
-    rg.add_argument("--uncertainty", metavar="FILE.yaml", default=None,
-                    help="distributions replacing the shipped ones (evsim.studies.montecarlo)")
-    rg.add_argument("--spread-scale", default="1", metavar="K",
-                    help="multiply every distribution's spread by K (default 1)")
+    rg.add_argument(
+        "--uncertainty",
+        metavar="FILE.yaml",
+        default=None,
+        help="distributions replacing the shipped ones (evsim.studies.montecarlo)",
+    )
+    rg.add_argument(
+        "--spread-scale",
+        default="1",
+        metavar="K",
+        help="multiply every distribution's spread by K (default 1)",
+    )
     rg.add_argument("--dt", default="0.2", help="time step in s (default 0.2)")
     _add_vehicle_options(rg)
     _add_condition_options(rg)
     rg.add_argument("--json", action="store_true", help="print the result as JSON")
-    rg.add_argument("--samples-csv", metavar="OUT.csv",
-                    help="write the samples drawn and their ranges as CSV")
-    rg.add_argument("--plot", metavar="OUT.png",
-                    help="write a histogram of the ranges and each input's correlation")
+    rg.add_argument(
+        "--samples-csv", metavar="OUT.csv", help="write the samples drawn and their ranges as CSV"
+    )
+    rg.add_argument(
+        "--plot",
+        metavar="OUT.png",
+        help="write a histogram of the ranges and each input's correlation",
+    )
     rg.set_defaults(func=_cmd_range)
 
-    lb = sub.add_parser("label", help="EPA label (2-cycle, and the paper's 5-cycle), WLTP and "
-                        "NEDC figures")
+    lb = sub.add_parser(
+        "label", help="EPA label (2-cycle, and the paper's 5-cycle), WLTP and NEDC figures"
+    )
     lb.add_argument("--vehicle", default="bmw-i3-2014-bev", help="preset name or vehicle file")
     lb.add_argument("--dt", default="0.1", help="time step in s (default 0.1)")
     _add_vehicle_options(lb)

@@ -28,24 +28,34 @@ __all__ = ["STANDARD_CYCLES", "Cycle", "list_cycles", "load_cycle", "read_cycle_
 #: Shipped cycles: name -> (title, where the schedule comes from).
 STANDARD_CYCLES: dict[str, tuple[str, str]] = {
     "nedc": ("New European Driving Cycle (4 x ECE-15 + EUDC)", "UNECE R83/R101 segment tables"),
-    "ftp75": ("EPA FTP-75 (UDDS bags 1+2, bag 3 = first 505 s; soak omitted)",
-              "40 CFR 86 App. I, built from the UDDS"),
+    "ftp75": (
+        "EPA FTP-75 (UDDS bags 1+2, bag 3 = first 505 s; soak omitted)",
+        "40 CFR 86 App. I, built from the UDDS",
+    ),
     "udds": ("EPA Urban Dynamometer Driving Schedule (LA-4)", "US EPA schedule via FASTSim 2.1.5"),
     "hwfet": ("EPA Highway Fuel Economy Test", "US EPA schedule via FASTSim 2.1.5"),
-    "us06": ("EPA US06 Supplemental FTP (high speed/acceleration)",
-             "US EPA schedule via FASTSim 2.1.5"),
+    "us06": (
+        "EPA US06 Supplemental FTP (high speed/acceleration)",
+        "US EPA schedule via FASTSim 2.1.5",
+    ),
     "sc03": ("EPA SC03 Supplemental FTP (air conditioning)", "US EPA schedule via FASTSim 3"),
     "wltc_class1": ("WLTC class 1 (Low1 + Medium1 + Low1)", "UNECE GTR 15 via JRC wltp"),
     "wltc_class2": ("WLTC class 2", "UNECE GTR 15 via JRC wltp"),
     "wltc_class3a": ("WLTC class 3a", "UNECE GTR 15 via JRC wltp"),
     "wltc_class3b": ("WLTC class 3b", "UNECE GTR 15 via JRC wltp"),
     "artemis_urban": ("Artemis urban (CADC)", "ARTEMIS project (Andre 2004) via carculator_utils"),
-    "artemis_road": ("Artemis rural road (CADC)",
-                     "ARTEMIS project (Andre 2004) via carculator_utils"),
-    "artemis_motorway130": ("Artemis motorway 130 km/h (CADC)",
-                            "ARTEMIS project (Andre 2004) via carculator_utils"),
-    "artemis_motorway150": ("Artemis motorway 150 km/h (CADC)",
-                            "ARTEMIS project (Andre 2004) via carculator_utils"),
+    "artemis_road": (
+        "Artemis rural road (CADC)",
+        "ARTEMIS project (Andre 2004) via carculator_utils",
+    ),
+    "artemis_motorway130": (
+        "Artemis motorway 130 km/h (CADC)",
+        "ARTEMIS project (Andre 2004) via carculator_utils",
+    ),
+    "artemis_motorway150": (
+        "Artemis motorway 150 km/h (CADC)",
+        "ARTEMIS project (Andre 2004) via carculator_utils",
+    ),
     "jc08": ("Japanese JC08", "MLIT regulatory values"),
 }
 
@@ -67,8 +77,12 @@ def _numeric_column(df: pd.DataFrame, col: str, source: str) -> np.ndarray:
     bad = ~np.isfinite(vals)
     if bad.any():
         i = int(np.argmax(bad))
-        raise EvsimInputError(f"non-numeric or missing value in row {i + 2}", source=source,
-                              field=col, value=str(raw.iloc[i]))
+        raise EvsimInputError(
+            f"non-numeric or missing value in row {i + 2}",
+            source=source,
+            field=col,
+            value=str(raw.iloc[i]),
+        )
     return vals
 
 
@@ -96,43 +110,63 @@ def read_cycle_csv(path: str | Path, *, name: str | None = None, source_note: st
         raise EvsimInputError(f"cannot read the file as CSV: {reason}", source=src) from None
     df.columns = [str(c).strip() for c in df.columns]
     if "time_s" not in df.columns:
-        raise EvsimInputError(f"missing column (found: {', '.join(df.columns)})", source=src,
-                              field="time_s")
+        raise EvsimInputError(
+            f"missing column (found: {', '.join(df.columns)})", source=src, field="time_s"
+        )
     speed_cols = [c for c in SPEED_COLUMNS if c in df.columns]
     if not speed_cols:
-        raise EvsimInputError("missing speed column: need one of speed_mps, speed_kmh, "
-                              "speed_mph", source=src, field="speed")
+        raise EvsimInputError(
+            "missing speed column: need one of speed_mps, speed_kmh, speed_mph",
+            source=src,
+            field="speed",
+        )
     if len(df) < 2:
-        raise EvsimInputError(f"need at least 2 rows, found {len(df)}", source=src,
-                              field="time_s")
+        raise EvsimInputError(f"need at least 2 rows, found {len(df)}", source=src, field="time_s")
     t = _numeric_column(df, "time_s", src)
     if t[0] < 0.0:
-        raise EvsimInputError("time must not be negative", source=src, field="time_s",
-                              value=float(t[0]))
+        raise EvsimInputError(
+            "time must not be negative", source=src, field="time_s", value=float(t[0])
+        )
     dt = np.diff(t)
     if np.any(dt <= 0.0):
         i = int(np.argmax(dt <= 0.0))
-        raise EvsimInputError(f"time must strictly increase (row {i + 3} after "
-                              f"{t[i]:g})", source=src, field="time_s", value=float(t[i + 1]))
+        raise EvsimInputError(
+            f"time must strictly increase (row {i + 3} after {t[i]:g})",
+            source=src,
+            field="time_s",
+            value=float(t[i + 1]),
+        )
     col = speed_cols[0]
     v = _numeric_column(df, col, src) * SPEED_COLUMNS[col]
     if np.any(v < 0.0):
         i = int(np.argmax(v < 0.0))
-        raise EvsimInputError(f"speed must not be negative (row {i + 2})", source=src,
-                              field=col, value=float(df[col].iloc[i]))
+        raise EvsimInputError(
+            f"speed must not be negative (row {i + 2})",
+            source=src,
+            field=col,
+            value=float(df[col].iloc[i]),
+        )
     grade = None
     if "grade_pct" in df.columns:
         grade = _numeric_column(df, "grade_pct", src)
         if np.any(np.abs(grade) > 100.0):
             i = int(np.argmax(np.abs(grade) > 100.0))
-            raise EvsimInputError("grade beyond +-100 % (45 degrees)", source=src,
-                                  field="grade_pct", value=float(grade[i]))
-    return Cycle(name=name or Path(path).stem, time_s=t, speed_mps=v, grade_pct=grade,
-                 source=source_note or src)
+            raise EvsimInputError(
+                "grade beyond +-100 % (45 degrees)",
+                source=src,
+                field="grade_pct",
+                value=float(grade[i]),
+            )
+    return Cycle(
+        name=name or Path(path).stem,
+        time_s=t,
+        speed_mps=v,
+        grade_pct=grade,
+        source=source_note or src,
+    )
 
 
-def _read_plain_cycle(path: str | Path, *, name: str | None,
-                      source_note: str) -> Cycle | None:
+def _read_plain_cycle(path: str | Path, *, name: str | None, source_note: str) -> Cycle | None:
     """:func:`read_cycle_csv` of a plain numeric file that passes every check
     (:mod:`evsim.numeric_csv`); None for any other file."""
     table = read_plain(path)
@@ -150,8 +184,13 @@ def _read_plain_cycle(path: str | Path, *, name: str | None,
     grade = table.column("grade_pct") if "grade_pct" in table else None
     if grade is not None and np.any(np.abs(grade) > 100.0):
         return None
-    return Cycle(name=name or Path(path).stem, time_s=t, speed_mps=v, grade_pct=grade,
-                 source=source_note or str(path))
+    return Cycle(
+        name=name or Path(path).stem,
+        time_s=t,
+        speed_mps=v,
+        grade_pct=grade,
+        source=source_note or str(path),
+    )
 
 
 @cache
@@ -161,8 +200,17 @@ def _standard_cycle(key: str) -> Cycle:
     for arr in (c.time_s, c.speed_mps):
         arr.flags.writeable = False  # shared between callers
     # The regulatory schedules are driven on a chassis dynamometer.
-    return Cycle(c.name, c.time_s, c.speed_mps, c.grade_pct, src, title, c.aux_power_w,
-                 c.ambient_c, dynamometer=True)
+    return Cycle(
+        c.name,
+        c.time_s,
+        c.speed_mps,
+        c.grade_pct,
+        src,
+        title,
+        c.aux_power_w,
+        c.ambient_c,
+        dynamometer=True,
+    )
 
 
 def load_cycle(name_or_path: str | Path | Cycle) -> Cycle:
@@ -194,8 +242,11 @@ def load_cycle(name_or_path: str | Path | Cycle) -> Cycle:
         return _standard_cycle(key)
     p = Path(s)
     if not p.is_file():
-        raise EvsimInputError(f"unknown cycle: not a shipped cycle ({', '.join(STANDARD_CYCLES)})"
-                              " nor a file", source=s, field="cycle")
+        raise EvsimInputError(
+            f"unknown cycle: not a shipped cycle ({', '.join(STANDARD_CYCLES)}) nor a file",
+            source=s,
+            field="cycle",
+        )
     # The measured-data readers (generic CSV, TUM, ANL D3, GPX) load pandas, which a
     # shipped cycle does not need; they are loaded only for a file.
     from .io import read_trip

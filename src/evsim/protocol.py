@@ -56,8 +56,9 @@ class ResultProtocol(Protocol):
         """The text the command line prints."""
         ...
 
-    def plot(self, ax: Any = None, *, path: PlotPath | None = None,
-             fmt: str | None = None) -> Figure:
+    def plot(
+        self, ax: Any = None, *, path: PlotPath | None = None, fmt: str | None = None
+    ) -> Figure:
         """Draw the result (into ``ax``, or a new figure) and return the Figure."""
         ...
 
@@ -91,8 +92,9 @@ def json_ready(obj: Any) -> Any:
     raise TypeError(f"not a JSON value: {type(obj).__name__}")
 
 
-def new_figure(nrows: int = 1, ncols: int = 1, *, figsize: tuple[float, float] | None = None,
-               **kwargs: Any) -> tuple[Figure, Any]:
+def new_figure(
+    nrows: int = 1, ncols: int = 1, *, figsize: tuple[float, float] | None = None, **kwargs: Any
+) -> tuple[Figure, Any]:
     """A new :class:`~matplotlib.figure.Figure` (not through pyplot) and its Axes.
 
     ``kwargs`` go to :meth:`matplotlib.figure.Figure.subplots` (``sharex``,
@@ -125,13 +127,22 @@ def given_axes(ax: Any, panels: int) -> list[Axes]:
         return [ax]
     axes = list(ax.flat) if hasattr(ax, "flat") else list(ax)
     if not 1 <= len(axes) <= panels:
-        raise ValueError(f"plot() draws {panels} panel(s): give one Axes or a sequence of "
-                         f"1 to {panels}, not {len(axes)}")
+        raise ValueError(
+            f"plot() draws {panels} panel(s): give one Axes or a sequence of "
+            f"1 to {panels}, not {len(axes)}"
+        )
     return axes
 
 
-def finish_plot(fig: Figure, axes: Sequence[Axes], own: bool, title: str,
-                path: PlotPath | None, fmt: str | None, dpi: int) -> Figure:
+def finish_plot(
+    fig: Figure,
+    axes: Sequence[Axes],
+    own: bool,
+    title: str,
+    path: PlotPath | None,
+    fmt: str | None,
+    dpi: int,
+) -> Figure:
     """Title the plot and save it if asked; return its figure.
 
     On a figure of its own (``own``) the title is the figure's, and the layout is

@@ -25,15 +25,29 @@ if TYPE_CHECKING:
 
 #: The energy breakdown: name -> total of the loop (:data:`evsim.core.layouts.TOTALS`).
 BREAKDOWN = {
-    "aero": "aero_j", "rolling": "rolling_j", "grade": "grade_j", "inertia": "inertia_j",
-    "friction_brakes": "friction_brakes_j", "motor_inverter_losses": "motor_inverter_losses_j",
-    "transmission_losses": "transmission_losses_j", "battery_losses": "battery_losses_j",
-    "auxiliaries": "auxiliaries_j", "regen_recovered": "regen_j",
+    "aero": "aero_j",
+    "rolling": "rolling_j",
+    "grade": "grade_j",
+    "inertia": "inertia_j",
+    "friction_brakes": "friction_brakes_j",
+    "motor_inverter_losses": "motor_inverter_losses_j",
+    "transmission_losses": "transmission_losses_j",
+    "battery_losses": "battery_losses_j",
+    "auxiliaries": "auxiliaries_j",
+    "regen_recovered": "regen_j",
 }
 
 #: Terms of the breakdown whose sum is the net battery terminal energy.
-AUDIT_TERMS = ("aero", "rolling", "grade", "inertia", "friction_brakes",
-               "motor_inverter_losses", "transmission_losses", "auxiliaries")
+AUDIT_TERMS = (
+    "aero",
+    "rolling",
+    "grade",
+    "inertia",
+    "friction_brakes",
+    "motor_inverter_losses",
+    "transmission_losses",
+    "auxiliaries",
+)
 
 
 @dataclass
@@ -84,8 +98,9 @@ class Result:
     def channel(self, name: str) -> np.ndarray:
         """One time series by its name in :data:`evsim.core.layouts.CHANNELS`."""
         if self.data is None:
-            raise EvsimInputError("this run kept no time series (record='summary')",
-                                  field="record", value="summary")
+            raise EvsimInputError(
+                "this run kept no time series (record='summary')", field="record", value="summary"
+            )
         if name not in (CHANNELS.names or ()):
             raise EvsimInputError("no such channel", field="channel", value=name)
         return self.data[name]
@@ -160,8 +175,12 @@ class Result:
         e = self.battery_energy_wh
         resid = e - total
         pct = 100.0 * resid / abs(e) if e != 0.0 else 0.0
-        return {"battery_energy_wh": e, "sum_of_terms_wh": total, "residual_wh": resid,
-                "residual_pct": pct}
+        return {
+            "battery_energy_wh": e,
+            "sum_of_terms_wh": total,
+            "residual_wh": resid,
+            "residual_pct": pct,
+        }
 
     @property
     def speed_error_kmh(self) -> np.ndarray:
@@ -181,42 +200,44 @@ class Result:
         e = self.battery_energy_wh
         err_max = float(self.totals["speed_error_max_mps"] * MPS_TO_KMH)
         err_min = float(self.totals["speed_error_min_mps"] * MPS_TO_KMH)
-        return json_ready({
-            "vehicle": self.vehicle.name,
-            "cycle": self.cycle.name,
-            "dt_s": self.dt_s,
-            "duration_s": float(self.time_s[-1]),
-            "distance_km": self.distance_km,
-            "cycle_distance_km": self.cycle.distance_km,
-            "mass_kg": self.vehicle.body.mass_kg,
-            "battery_energy_wh": e,
-            "consumption_wh_per_km": consumption_wh_per_km(e, self.distance_km),
-            "traction_energy_wh": self._wh("traction_j"),
-            "regen_energy_wh": self._wh("regen_j"),
-            "aux_energy_wh": self._wh("auxiliaries_j"),
-            "battery_out_wh": self._wh("battery_out_j"),
-            "battery_in_wh": self._wh("battery_in_j"),
-            "aux_devices": list(self.aux_devices),
-            "aux_device_power_w": self.aux_device_power_w,
-            "aux_extra_power_w": self.aux_power_w,
-            "base_load_w": self.vehicle.auxiliaries.base_load_w,
-            "ambient_c": self.conditions.get("ambient_c"),
-            "cabin_setpoint_c": self.conditions.get("cabin_setpoint_c"),
-            "hvac_energy_wh": self.hvac_energy_wh,
-            "charger_efficiency": self.conditions.get("charger_efficiency"),
-            "wall_energy_wh": self.wall_energy_wh,
-            "soc_start": self.soc_start,
-            "soc_end": self.soc_end,
-            "max_speed_error_kmh": max(err_max, -err_min),
-            "max_speed_error_pos_kmh": err_max,
-            "max_speed_error_neg_kmh": err_min,
-            "speed_tolerance_violation_s": self.speed_tolerance_violation_s,
-            "mode": self.mode,
-            "trace_short_s": float(self.totals["limited_below_trace_s"]),
-            "trace_short_km": max(self.schedule_distance_km - self.distance_km, 0.0),
-            "energy_balance_residual_pct": self.audit["residual_pct"],
-            "breakdown_wh": self.breakdown_wh,
-        })
+        return json_ready(
+            {
+                "vehicle": self.vehicle.name,
+                "cycle": self.cycle.name,
+                "dt_s": self.dt_s,
+                "duration_s": float(self.time_s[-1]),
+                "distance_km": self.distance_km,
+                "cycle_distance_km": self.cycle.distance_km,
+                "mass_kg": self.vehicle.body.mass_kg,
+                "battery_energy_wh": e,
+                "consumption_wh_per_km": consumption_wh_per_km(e, self.distance_km),
+                "traction_energy_wh": self._wh("traction_j"),
+                "regen_energy_wh": self._wh("regen_j"),
+                "aux_energy_wh": self._wh("auxiliaries_j"),
+                "battery_out_wh": self._wh("battery_out_j"),
+                "battery_in_wh": self._wh("battery_in_j"),
+                "aux_devices": list(self.aux_devices),
+                "aux_device_power_w": self.aux_device_power_w,
+                "aux_extra_power_w": self.aux_power_w,
+                "base_load_w": self.vehicle.auxiliaries.base_load_w,
+                "ambient_c": self.conditions.get("ambient_c"),
+                "cabin_setpoint_c": self.conditions.get("cabin_setpoint_c"),
+                "hvac_energy_wh": self.hvac_energy_wh,
+                "charger_efficiency": self.conditions.get("charger_efficiency"),
+                "wall_energy_wh": self.wall_energy_wh,
+                "soc_start": self.soc_start,
+                "soc_end": self.soc_end,
+                "max_speed_error_kmh": max(err_max, -err_min),
+                "max_speed_error_pos_kmh": err_max,
+                "max_speed_error_neg_kmh": err_min,
+                "speed_tolerance_violation_s": self.speed_tolerance_violation_s,
+                "mode": self.mode,
+                "trace_short_s": float(self.totals["limited_below_trace_s"]),
+                "trace_short_km": max(self.schedule_distance_km - self.distance_km, 0.0),
+                "energy_balance_residual_pct": self.audit["residual_pct"],
+                "breakdown_wh": self.breakdown_wh,
+            }
+        )
 
     def to_pandas(self) -> pd.DataFrame:
         """The time series, one row per step, indexed by ``time_s``: the channels of
@@ -236,29 +257,32 @@ class Result:
         the energy went."""
         s = self.summary
         lines = [
-            f"{s['vehicle']} on {s['cycle']}: {s['distance_km']:.3f} km in "
-            f"{s['duration_s']:.0f} s",
+            f"{s['vehicle']} on {s['cycle']}: {s['distance_km']:.3f} km in {s['duration_s']:.0f} s",
             f"  battery energy      {s['battery_energy_wh']:10.1f} Wh  "
             f"({_num(s['consumption_wh_per_km'], '.1f')} Wh/km)",
             f"  traction / regen    {s['traction_energy_wh']:10.1f} / "
             f"{s['regen_energy_wh']:.1f} Wh;  auxiliaries {s['aux_energy_wh']:.1f} Wh",
         ]
         if s["cabin_setpoint_c"] is not None:
-            lines.append(f"  climate control     {s['hvac_energy_wh']:10.1f} Wh  (set point "
-                         f"{s['cabin_setpoint_c']:g} degC)")
+            lines.append(
+                f"  climate control     {s['hvac_energy_wh']:10.1f} Wh  (set point "
+                f"{s['cabin_setpoint_c']:g} degC)"
+            )
         if s["wall_energy_wh"] is not None:
-            lines.append(f"  from the wall       {s['wall_energy_wh']:10.1f} Wh  (charger "
-                         f"{s['charger_efficiency']:.3f})")
+            lines.append(
+                f"  from the wall       {s['wall_energy_wh']:10.1f} Wh  (charger "
+                f"{s['charger_efficiency']:.3f})"
+            )
         lines.append(f"  SoC                 {s['soc_start']:.4f} -> {s['soc_end']:.4f}")
         lines.append(f"  max speed error     {s['max_speed_error_kmh']:10.2f} km/h")
         lines.append("  where the energy went [Wh]:")
         lines += [f"    {k:<24s}{val:10.1f}" for k, val in s["breakdown_wh"].items()]
-        lines.append("  energy audit residual "
-                     f"{_num(s['energy_balance_residual_pct'], '.2e')} %")
+        lines.append(f"  energy audit residual {_num(s['energy_balance_residual_pct'], '.2e')} %")
         return "\n".join(lines)
 
-    def plot(self, ax: Any = None, *, path: PlotPath | None = None,
-             fmt: str | None = None) -> Figure:
+    def plot(
+        self, ax: Any = None, *, path: PlotPath | None = None, fmt: str | None = None
+    ) -> Figure:
         """Speed (reference and actual), battery power and SoC against time.
 
         Parameters
@@ -300,8 +324,10 @@ class Result:
             axes[2].set_ylabel("SoC [%]")
         axes[-1].set_xlabel("time [s]")
         wh_km = consumption_wh_per_km(self.battery_energy_wh, self.distance_km)
-        title = (f"{self.vehicle.name} on {self.cycle.name}: {wh_km:.1f} Wh/km, "
-                 f"{self.distance_km:.2f} km")
+        title = (
+            f"{self.vehicle.name} on {self.cycle.name}: {wh_km:.1f} Wh/km, "
+            f"{self.distance_km:.2f} km"
+        )
         return finish_plot(fig, axes, own, title, path, fmt, dpi=110)
 
 

@@ -102,8 +102,9 @@ class Cycle:
         speed ramps between them instead of jumping.
         """
         if not (isinstance(times, (int, np.integer)) and times >= 1):
-            raise EvsimInputError("the number of repeats must be an integer >= 1",
-                                  field="repeats", value=times)
+            raise EvsimInputError(
+                "the number of repeats must be an integer >= 1", field="repeats", value=times
+            )
         times = int(times)
         t = self.time_s - self.time_s[0]
         seamless = bool(self.speed_mps[0] == self.speed_mps[-1])
@@ -117,10 +118,16 @@ class Cycle:
 
         time = np.concatenate([t] + [t[cut:] + k * period for k in range(1, times)])
         return dataclasses.replace(
-            self, time_s=time, speed_mps=_tile(self.speed_mps), grade_pct=_tile(self.grade_pct),
-            aux_power_w=_tile(self.aux_power_w), ambient_c=_tile(self.ambient_c),
-            battery_temp_c=_tile(self.battery_temp_c), parked=_tile(self.parked),
-            title=f"{times} x {self.title or self.name}")
+            self,
+            time_s=time,
+            speed_mps=_tile(self.speed_mps),
+            grade_pct=_tile(self.grade_pct),
+            aux_power_w=_tile(self.aux_power_w),
+            ambient_c=_tile(self.ambient_c),
+            battery_temp_c=_tile(self.battery_temp_c),
+            parked=_tile(self.parked),
+            title=f"{times} x {self.title or self.name}",
+        )
 
     def resample(self, dt_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Time grid at ``dt_s`` from 0 to the end, with speed and grade interpolated linearly.
@@ -133,12 +140,14 @@ class Cycle:
         n = int(np.floor(self.duration_s / dt_s + 1e-9)) + 1
         t = np.arange(n) * dt_s
         v = np.interp(t + t0, self.time_s, self.speed_mps)
-        g = (np.interp(t + t0, self.time_s, self.grade_pct) if self.grade_pct is not None
-             else np.zeros(n))
+        g = (
+            np.interp(t + t0, self.time_s, self.grade_pct)
+            if self.grade_pct is not None
+            else np.zeros(n)
+        )
         return t, v, g
 
-    def resample_series(self, dt_s: float, values: np.ndarray | None,
-                        default: float) -> np.ndarray:
+    def resample_series(self, dt_s: float, values: np.ndarray | None, default: float) -> np.ndarray:
         """A per-point series of this cycle (``aux_power_w``, ``ambient_c``) on the
         :meth:`resample` grid; ``default`` everywhere when ``values`` is None."""
         t0 = self.time_s[0]

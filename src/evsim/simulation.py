@@ -62,38 +62,69 @@ def resolve_aux(vehicle: Vehicle, cycle: Cycle, aux: AuxSpec) -> list[str]:
 
 def _check_ambient(value: float | None, field: str) -> None:
     lo, hi = AMBIENT_RANGE_C
-    if value is not None and not (isinstance(value, (int, float)) and math.isfinite(value)
-                                  and lo <= value <= hi):
-        raise EvsimInputError(f"ambient temperature must be within {lo:g}..{hi:g} degC",
-                              field=field, value=value)
+    if value is not None and not (
+        isinstance(value, (int, float)) and math.isfinite(value) and lo <= value <= hi
+    ):
+        raise EvsimInputError(
+            f"ambient temperature must be within {lo:g}..{hi:g} degC", field=field, value=value
+        )
 
 
-def hvac_trace_w(vehicle: Vehicle, ambient_c: np.ndarray, dt_s: float,
-                 setpoint_c: float, on: np.ndarray | None = None
-                 ) -> tuple[np.ndarray, np.ndarray]:
+def hvac_trace_w(
+    vehicle: Vehicle,
+    ambient_c: np.ndarray,
+    dt_s: float,
+    setpoint_c: float,
+    on: np.ndarray | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
     """Modelled climate-control load [W] and cabin temperature [degC] per step
     (:mod:`evsim.physics.hvac`); ``on`` is 0 where the vehicle is parked and off."""
     h = vehicle.hvac
     if h is None:
-        raise EvsimInputError("this vehicle has no climate-control model (an 'hvac' section)",
-                              source=vehicle.origin, field="hvac")
+        raise EvsimInputError(
+            "this vehicle has no climate-control model (an 'hvac' section)",
+            source=vehicle.origin,
+            field="hvac",
+        )
     cabin0 = float(ambient_c[0]) if h.cabin_start_c is None else h.cabin_start_c
     power = np.empty(ambient_c.size)
     cabin = np.empty(ambient_c.size)
-    on_arr = (np.ones(ambient_c.size) if on is None
-              else np.ascontiguousarray(on, dtype=np.float64))
-    hvac_power_trace_w(np.ascontiguousarray(ambient_c, dtype=np.float64), on_arr,
-                       float(setpoint_c),
-                       cabin0, float(dt_s), h.ua_w_per_k, h.heat_capacity_j_per_k, h.solar_w,
-                       h.occupant_w, h.control_time_constant_s, h.heater_max_w, h.heater_cop,
-                       h.cooler_max_w, h.cooler_cop, h.blower_w, h.loop_heat_capacity_j_per_k,
-                       h.core_ua_w_per_k, h.loop_max_c, h.loop_time_constant_s, power, cabin)
+    on_arr = np.ones(ambient_c.size) if on is None else np.ascontiguousarray(on, dtype=np.float64)
+    hvac_power_trace_w(
+        np.ascontiguousarray(ambient_c, dtype=np.float64),
+        on_arr,
+        float(setpoint_c),
+        cabin0,
+        float(dt_s),
+        h.ua_w_per_k,
+        h.heat_capacity_j_per_k,
+        h.solar_w,
+        h.occupant_w,
+        h.control_time_constant_s,
+        h.heater_max_w,
+        h.heater_cop,
+        h.cooler_max_w,
+        h.cooler_cop,
+        h.blower_w,
+        h.loop_heat_capacity_j_per_k,
+        h.core_ua_w_per_k,
+        h.loop_max_c,
+        h.loop_time_constant_s,
+        power,
+        cabin,
+    )
     return power, cabin
 
 
-def build_inputs(v: Vehicle, cv: CompiledVehicle, c: Cycle, dt_s: float, aux_power_w: float,
-                 ambient_c: float | None, setpoint_c: float | None
-                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None, dict[str, Any]]:
+def build_inputs(
+    v: Vehicle,
+    cv: CompiledVehicle,
+    c: Cycle,
+    dt_s: float,
+    aux_power_w: float,
+    ambient_c: float | None,
+    setpoint_c: float | None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray | None, dict[str, Any]]:
     """The loop's per-step inputs for a cycle (:data:`evsim.core.layouts.INPUTS`).
 
     Returns the time grid [s], the input array, the modelled climate load [W] (None
@@ -107,8 +138,9 @@ def build_inputs(v: Vehicle, cv: CompiledVehicle, c: Cycle, dt_s: float, aux_pow
     # Switched on, except where the cycle stands parked and off.
     on = np.ones(t.size)
     if c.parked is not None:
-        on = (c.resample_series(dt_s, np.asarray(c.parked, dtype=np.float64), 0.0)
-              < 0.5).astype(np.float64)
+        on = (c.resample_series(dt_s, np.asarray(c.parked, dtype=np.float64), 0.0) < 0.5).astype(
+            np.float64
+        )
     inputs["vehicle_on"] = on
 
     # Extra load. Measured climate power (cycle.aux_is_climate): the model replaces it
@@ -120,27 +152,31 @@ def build_inputs(v: Vehicle, cv: CompiledVehicle, c: Cycle, dt_s: float, aux_pow
             measured_aux = None
         elif v.hvac is not None:
             blower_w = v.hvac.blower_w
-    inputs["aux_extra_w"] = (aux_power_w + blower_w * on
-                            + c.resample_series(dt_s, measured_aux, 0.0))
+    inputs["aux_extra_w"] = aux_power_w + blower_w * on + c.resample_series(dt_s, measured_aux, 0.0)
 
     # Ambient: the cycle's trace, else the argument, else the vehicle's default.
     ambient_given = c.ambient_c is not None or ambient_c is not None
     # (a constant ambient stays a scalar: the functions of it are evaluated once)
     amb: np.ndarray | float = (
-        c.resample_series(dt_s, c.ambient_c, 0.0) if c.ambient_c is not None
-        else float(v.environment.ambient_c if ambient_c is None else ambient_c))
+        c.resample_series(dt_s, c.ambient_c, 0.0)
+        if c.ambient_c is not None
+        else float(v.environment.ambient_c if ambient_c is None else ambient_c)
+    )
     rl = v.road_load
     on_road = ambient_given and not c.dynamometer  # a dyno applies its road load as set
     if on_road:
         inputs["air_density_kgpm3"] = air_density_kgpm3(
-            amb, barometric_pressure_pa(v.environment.altitude_m))
+            amb, barometric_pressure_pa(v.environment.altitude_m)
+        )
         # Tyres roll harder in the cold (ISO 28580).
         inputs["rolling_factor"] = rolling_temperature_factor(
-            amb, rl.rolling_temperature_coefficient_per_k, rl.reference_temperature_c)
+            amb, rl.rolling_temperature_coefficient_per_k, rl.reference_temperature_c
+        )
     else:
         coast = rl.model == "coastdown" and rl.coastdown is not None
-        inputs["air_density_kgpm3"] = (rl.coastdown.reference_air_density_kgpm3 if coast
-                                       else v.environment.air_density_kgpm3)
+        inputs["air_density_kgpm3"] = (
+            rl.coastdown.reference_air_density_kgpm3 if coast else v.environment.air_density_kgpm3
+        )
         inputs["rolling_factor"] = 1.0
 
     # The cell takes the measured battery temperature, else the ambient (there is no
@@ -164,8 +200,7 @@ def build_inputs(v: Vehicle, cv: CompiledVehicle, c: Cycle, dt_s: float, aux_pow
         "cabin_setpoint_c": setpoint_c,
         "dynamometer": bool(c.dynamometer),
         "air_density_kgpm3": float(np.mean(inputs["air_density_kgpm3"])),
-        "charger_efficiency": (v.charger.efficiency(amb_mean) if v.charger is not None
-                               else None),
+        "charger_efficiency": (v.charger.efficiency(amb_mean) if v.charger is not None else None),
     }
     return t, inputs, hvac_w, conditions
 
@@ -248,8 +283,9 @@ class RunOptions:
         known = {f.name for f in fields(self)}
         for name in changes:
             if name not in known:
-                raise EvsimInputError(f"unknown run option (known: {', '.join(sorted(known))})",
-                                      field=name)
+                raise EvsimInputError(
+                    f"unknown run option (known: {', '.join(sorted(known))})", field=name
+                )
         return replace(self, **changes)
 
 
@@ -313,62 +349,94 @@ class Prepared:
     def aux_power_w(self) -> float:
         return float(self.options.aux_power_w)
 
-    def loop_options(self, *, soc_start: float | None = None,
-                     stop: StopConditions | None = None) -> np.ndarray:
+    def loop_options(
+        self, *, soc_start: float | None = None, stop: StopConditions | None = None
+    ) -> np.ndarray:
         """The run's :data:`evsim.core.layouts.OPTIONS` record."""
         st = stop if stop is not None else (self.options.stop or StopConditions())
         return layouts.record(
-            layouts.OPTIONS, dt_s=self.dt_s,
+            layouts.OPTIONS,
+            dt_s=self.dt_s,
             soc_start=self.soc_start if soc_start is None else float(soc_start),
-            aux_device_w=self.device_w, soc_min=st.soc_min,
-            trace_tolerance_mps=st.trace_tolerance_kmh / MPS_TO_KMH, trace_time_s=st.trace_time_s,
-            speed_band_kmh=SPEED_BAND_KMH, speed_band_steps=round(SPEED_BAND_S / self.dt_s),
-            backward=self.options.mode == "backward")
+            aux_device_w=self.device_w,
+            soc_min=st.soc_min,
+            trace_tolerance_mps=st.trace_tolerance_kmh / MPS_TO_KMH,
+            trace_time_s=st.trace_time_s,
+            speed_band_kmh=SPEED_BAND_KMH,
+            speed_band_steps=round(SPEED_BAND_S / self.dt_s),
+            backward=self.options.mode == "backward",
+        )
 
-    def run(self, out: np.ndarray, totals: np.ndarray, *, inputs: np.ndarray | None = None,
-            params: np.ndarray | None = None, soc_start: float | None = None,
-            stop: StopConditions | None = None) -> tuple[int, str]:
+    def run(
+        self,
+        out: np.ndarray,
+        totals: np.ndarray,
+        *,
+        inputs: np.ndarray | None = None,
+        params: np.ndarray | None = None,
+        soc_start: float | None = None,
+        stop: StopConditions | None = None,
+    ) -> tuple[int, str]:
         """Run the compiled loop (:func:`evsim.core.loop.run`) into ``out`` and ``totals``
         (:func:`evsim.core.loop.allocate`), with this preparation's inputs, parameters
         and initial SoC unless others are given. Returns the rows run and why it stopped."""
         totals.view(np.float64)[:] = 0.0
-        used = loop.run(self.compiled.params if params is None else params,
-                        self.compiled.tables, self.inputs if inputs is None else inputs,
-                        self.loop_options(soc_start=soc_start, stop=stop), loop.new_state(), out,
-                        totals)
+        used = loop.run(
+            self.compiled.params if params is None else params,
+            self.compiled.tables,
+            self.inputs if inputs is None else inputs,
+            self.loop_options(soc_start=soc_start, stop=stop),
+            loop.new_state(),
+            out,
+            totals,
+        )
         return int(used), layouts.STOP_REASONS[int(totals[0]["stop_reason"])]
 
 
 def _check(options: RunOptions, c: Cycle) -> None:
     o = options
     dt_s = o.dt_s
-    if not (isinstance(dt_s, (int, float)) and math.isfinite(dt_s)
-            and DT_MIN_S <= dt_s <= DT_MAX_S):
-        raise EvsimInputError(f"time step must be between {DT_MIN_S} and {DT_MAX_S} s (the PI "
-                              "driver at the paper's gains is unstable with longer steps)",
-                              field="dt", value=dt_s)
+    if not (
+        isinstance(dt_s, (int, float)) and math.isfinite(dt_s) and DT_MIN_S <= dt_s <= DT_MAX_S
+    ):
+        raise EvsimInputError(
+            f"time step must be between {DT_MIN_S} and {DT_MAX_S} s (the PI "
+            "driver at the paper's gains is unstable with longer steps)",
+            field="dt",
+            value=dt_s,
+        )
     if dt_s > c.duration_s:
         raise EvsimInputError("time step longer than the cycle", field="dt", value=dt_s)
-    if not (isinstance(o.aux_power_w, (int, float)) and math.isfinite(o.aux_power_w)
-            and o.aux_power_w >= 0.0):
-        raise EvsimInputError("auxiliary power must be a finite number >= 0",
-                              field="aux_power_w", value=o.aux_power_w)
+    if not (
+        isinstance(o.aux_power_w, (int, float))
+        and math.isfinite(o.aux_power_w)
+        and o.aux_power_w >= 0.0
+    ):
+        raise EvsimInputError(
+            "auxiliary power must be a finite number >= 0", field="aux_power_w", value=o.aux_power_w
+        )
     _check_ambient(o.ambient_c, "ambient_c")
     if o.hvac not in ("auto", "off"):
         raise EvsimInputError("expected 'auto' or 'off'", field="hvac", value=o.hvac)
     if o.cabin_setpoint_c is not None and not (
-            isinstance(o.cabin_setpoint_c, (int, float)) and 5.0 <= o.cabin_setpoint_c <= 35.0):
-        raise EvsimInputError("cabin set point must be within 5..35 degC",
-                              field="cabin_setpoint_c", value=o.cabin_setpoint_c)
+        isinstance(o.cabin_setpoint_c, (int, float)) and 5.0 <= o.cabin_setpoint_c <= 35.0
+    ):
+        raise EvsimInputError(
+            "cabin set point must be within 5..35 degC",
+            field="cabin_setpoint_c",
+            value=o.cabin_setpoint_c,
+        )
     if o.mode not in MODES:
         raise EvsimInputError(f"expected one of {', '.join(MODES)}", field="mode", value=o.mode)
     if o.record not in RECORDS:
-        raise EvsimInputError(f"expected one of {', '.join(RECORDS)}", field="record",
-                              value=o.record)
+        raise EvsimInputError(
+            f"expected one of {', '.join(RECORDS)}", field="record", value=o.record
+        )
 
 
-def prepare(vehicle: Vehicle | str, cycle: Cycle | str, options: RunOptions | None = None,
-            **changes: Any) -> Prepared:
+def prepare(
+    vehicle: Vehicle | str, cycle: Cycle | str, options: RunOptions | None = None, **changes: Any
+) -> Prepared:
     """Check the arguments of :func:`simulate` and build the loop's inputs."""
     o = run_options(options, **changes)
     v = load_vehicle(vehicle) if not isinstance(vehicle, Vehicle) else vehicle
@@ -377,20 +445,25 @@ def prepare(vehicle: Vehicle | str, cycle: Cycle | str, options: RunOptions | No
     soc0 = v.battery.soc_start if o.soc_start is None else o.soc_start
     if not (isinstance(soc0, (int, float)) and 0.0 <= soc0 <= 1.0):
         raise EvsimInputError("initial SoC must be within 0..1", field="soc_start", value=soc0)
-    setpoint = o.cabin_setpoint_c if o.cabin_setpoint_c is not None else (
-        v.hvac.setpoint_c if v.hvac is not None else None)
+    setpoint = (
+        o.cabin_setpoint_c
+        if o.cabin_setpoint_c is not None
+        else (v.hvac.setpoint_c if v.hvac is not None else None)
+    )
     if o.hvac == "off":
         setpoint = None
     devices = resolve_aux(v, c, o.aux)
     device_w = v.aux_devices_power_w(devices)
     cv = v.compile()
-    t, inputs, hvac_w, conditions = build_inputs(v, cv, c, float(o.dt_s), float(o.aux_power_w),
-                                                 o.ambient_c, setpoint)
+    t, inputs, hvac_w, conditions = build_inputs(
+        v, cv, c, float(o.dt_s), float(o.aux_power_w), o.ambient_c, setpoint
+    )
     return Prepared(v, c, cv, o, float(soc0), t, inputs, hvac_w, conditions, devices, device_w)
 
 
-def execute(prep: Prepared, *, stop: StopConditions | None = None,
-            record: str | None = None) -> Result:
+def execute(
+    prep: Prepared, *, stop: StopConditions | None = None, record: str | None = None
+) -> Result:
     """Run a :class:`Prepared` simulation and wrap its outcome.
 
     With ``stop`` the run may end before the schedule does; the result then holds the
@@ -401,11 +474,19 @@ def execute(prep: Prepared, *, stop: StopConditions | None = None,
     used, reason = prep.run(out, totals, stop=stop)
     hv = prep.hvac_w
     vref = prep.inputs["speed_ref_mps"][:used]
-    return Result(vehicle=prep.vehicle, cycle=prep.cycle, dt_s=prep.dt_s,
-                  time_s=prep.time_s[:used], data=out[:used] if rec == "full" else None,
-                  totals=totals[0], aux_devices=prep.devices, aux_device_power_w=prep.device_w,
-                  aux_power_w=prep.aux_power_w,
-                  hvac_power_w=None if hv is None else hv[:used],
-                  conditions=prep.conditions, stop_reason=reason, mode=prep.options.mode,
-                  schedule_distance_km=float(np.sum(vref[1:] + vref[:-1]) * 0.5 * prep.dt_s
-                                             / 1000.0))
+    return Result(
+        vehicle=prep.vehicle,
+        cycle=prep.cycle,
+        dt_s=prep.dt_s,
+        time_s=prep.time_s[:used],
+        data=out[:used] if rec == "full" else None,
+        totals=totals[0],
+        aux_devices=prep.devices,
+        aux_device_power_w=prep.device_w,
+        aux_power_w=prep.aux_power_w,
+        hvac_power_w=None if hv is None else hv[:used],
+        conditions=prep.conditions,
+        stop_reason=reason,
+        mode=prep.options.mode,
+        schedule_distance_km=float(np.sum(vref[1:] + vref[:-1]) * 0.5 * prep.dt_s / 1000.0),
+    )

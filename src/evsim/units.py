@@ -41,8 +41,9 @@ def radps_from_rpm(speed_rpm: float | np.ndarray) -> float | np.ndarray:
     return speed_rpm * math.pi / 30.0
 
 
-def coastdown_si_from_lbf(a_lbf: float, b_lbf_per_mph: float,
-                          c_lbf_per_mph2: float) -> tuple[float, float, float]:
+def coastdown_si_from_lbf(
+    a_lbf: float, b_lbf_per_mph: float, c_lbf_per_mph2: float
+) -> tuple[float, float, float]:
     """Convert EPA coast-down coefficients (lbf, lbf/mph, lbf/mph^2) to SI.
 
     Returns
@@ -50,9 +51,11 @@ def coastdown_si_from_lbf(a_lbf: float, b_lbf_per_mph: float,
     tuple of float
         ``(A [N], B [N/(m/s)], C [N/(m/s)^2])``.
     """
-    return (a_lbf * LBF_TO_N,
-            b_lbf_per_mph * LBF_TO_N / MPH_TO_MPS,
-            c_lbf_per_mph2 * LBF_TO_N / MPH_TO_MPS**2)
+    return (
+        a_lbf * LBF_TO_N,
+        b_lbf_per_mph * LBF_TO_N / MPH_TO_MPS,
+        c_lbf_per_mph2 * LBF_TO_N / MPH_TO_MPS**2,
+    )
 
 
 def kwh_per_mi(wh_per_km: float) -> float:

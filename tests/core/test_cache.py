@@ -11,14 +11,19 @@ from evsim.physics import dynamics
 def test_digest_changes_with_any_compiled_source(tmp_path):
     pkg = tmp_path / "pkg"
     for sub in cache.COMPILED_PACKAGES:
-        shutil.copytree(cache.PACKAGE_DIR / sub, pkg / sub,
-                        ignore=shutil.ignore_patterns("__pycache__"))
+        shutil.copytree(
+            cache.PACKAGE_DIR / sub, pkg / sub, ignore=shutil.ignore_patterns("__pycache__")
+        )
     before = cache.sources_digest(pkg)
     assert before == cache.sources_digest(pkg)  # deterministic
     target = pkg / "physics" / "dynamics.py"
     text = target.read_text()
-    target.write_text(text.replace("return mass_kg * gravity_mps2 * math.sin(angle_rad)",
-                                   "return -mass_kg * gravity_mps2 * math.sin(angle_rad)"))
+    target.write_text(
+        text.replace(
+            "return mass_kg * gravity_mps2 * math.sin(angle_rad)",
+            "return -mass_kg * gravity_mps2 * math.sin(angle_rad)",
+        )
+    )
     assert cache.sources_digest(pkg) != before  # a sign flipped in physics/
     target.write_text(text)
     assert cache.sources_digest(pkg) == before

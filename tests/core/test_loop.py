@@ -21,8 +21,9 @@ def test_summary_record_gives_the_same_totals(bev, cycle):
     # record="summary" runs the very same steps into one reused row: every total and
     # every summary figure is bit for bit the one of the full record
     full = evsim.simulate(bev, cycle, aux="case2", ambient_c=-5.0, cabin_setpoint_c=21.0)
-    fast = evsim.simulate(bev, cycle, aux="case2", ambient_c=-5.0, cabin_setpoint_c=21.0,
-                          record="summary")
+    fast = evsim.simulate(
+        bev, cycle, aux="case2", ambient_c=-5.0, cabin_setpoint_c=21.0, record="summary"
+    )
     assert fast.data is None and full.data is not None
     assert fast.totals.tobytes() == full.totals.tobytes()
     assert fast.summary == full.summary
@@ -93,8 +94,14 @@ def test_unknown_mode_or_record_is_an_input_error(bev):
 def test_layouts_are_named_float_records():
     # every layout the loop reads is addressed by name; the totals are all float64
     # (the caller zeroes them through a float view)
-    for layout in (layouts.PARAMS, layouts.OPTIONS, layouts.INPUTS, layouts.CHANNELS,
-                   layouts.TOTALS, layouts.STATE):
+    for layout in (
+        layouts.PARAMS,
+        layouts.OPTIONS,
+        layouts.INPUTS,
+        layouts.CHANNELS,
+        layouts.TOTALS,
+        layouts.STATE,
+    ):
         assert layout.names and len(set(layout.names)) == len(layout.names)
     assert all(layouts.TOTALS[n] == np.float64 for n in layouts.TOTALS.names)
     rec = layouts.record(layouts.OPTIONS, dt_s=0.1, backward=True)
@@ -108,6 +115,7 @@ def test_compiled_vehicle_names_every_parameter(bev):
     assert p["mass_kg"] == bev.body.mass_kg
     # eq 20 at compile time: the regen limit at the motor is eta_G times the one at the
     # wheels (exact product)
-    assert p["regen_max_power_motor_w"] == (bev.transmission.efficiency
-                                           * bev.regen.max_power_at_wheels_w)
+    assert p["regen_max_power_motor_w"] == (
+        bev.transmission.efficiency * bev.regen.max_power_at_wheels_w
+    )
     assert bool(p["coastdown"]) and bool(p["no_load_in_road_load"])

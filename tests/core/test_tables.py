@@ -14,28 +14,38 @@ GRID = np.array([0.0, 1.0, 2.0, 4.0])
 VALUES = np.array([10.0, 20.0, 40.0, 0.0])
 
 
-@pytest.mark.parametrize(("x", "index", "weight"), [
-    (-1.0, 0, 0.0),  # below the grid: clamped to the first point
-    (0.0, 0, 0.0),  # first breakpoint
-    (0.25, 0, 0.25),  # (0.25 - 0)/(1 - 0)
-    (1.0, 1, 0.0),  # interior breakpoint: start of the next interval
-    (3.0, 2, 0.5),  # (3 - 2)/(4 - 2)
-    (4.0, 2, 1.0),  # last breakpoint: end of the last interval
-    (9.0, 2, 1.0),  # beyond: clamped
-])
+@pytest.mark.parametrize(
+    ("x", "index", "weight"),
+    [
+        (-1.0, 0, 0.0),  # below the grid: clamped to the first point
+        (0.0, 0, 0.0),  # first breakpoint
+        (0.25, 0, 0.25),  # (0.25 - 0)/(1 - 0)
+        (1.0, 1, 0.0),  # interior breakpoint: start of the next interval
+        (3.0, 2, 0.5),  # (3 - 2)/(4 - 2)
+        (4.0, 2, 1.0),  # last breakpoint: end of the last interval
+        (9.0, 2, 1.0),  # beyond: clamped
+    ],
+)
 def test_find_interval(x, index, weight):
     i, w = find_interval(GRID, x)
     assert i == index
     assert w == weight  # exact: dyadic fractions of small integers
 
 
-@pytest.mark.parametrize(("x", "expected"), [
-    (0.0, 10.0), (1.0, 20.0), (2.0, 40.0), (4.0, 0.0),  # exact at breakpoints
-    (-5.0, 10.0), (100.0, 0.0),  # clamped, not extrapolated
-    (0.25, 12.5),  # 10*0.75 + 20*0.25 = 7.5 + 5
-    (1.5, 30.0),  # (20 + 40)/2
-    (3.0, 20.0),  # (40 + 0)/2
-])
+@pytest.mark.parametrize(
+    ("x", "expected"),
+    [
+        (0.0, 10.0),
+        (1.0, 20.0),
+        (2.0, 40.0),
+        (4.0, 0.0),  # exact at breakpoints
+        (-5.0, 10.0),
+        (100.0, 0.0),  # clamped, not extrapolated
+        (0.25, 12.5),  # 10*0.75 + 20*0.25 = 7.5 + 5
+        (1.5, 30.0),  # (20 + 40)/2
+        (3.0, 20.0),  # (40 + 0)/2
+    ],
+)
 def test_interp1(x, expected):
     assert interp1(GRID, VALUES, x) == expected  # exact: dyadic weights, integer values
 
@@ -51,8 +61,7 @@ def test_interp1_col():
 X2 = np.array([0.0, 1.0])
 Y2 = np.array([0.0, 10.0, 20.0])
 # values[ix, iy]; non-square so that a transposed lookup would fail
-V2 = np.array([[1.0, 2.0, 4.0],
-               [3.0, 6.0, 12.0]])
+V2 = np.array([[1.0, 2.0, 4.0], [3.0, 6.0, 12.0]])
 
 
 def test_interp2_exact_at_breakpoints():
@@ -95,10 +104,13 @@ def test_check_grid_accepts_increasing():
     assert g.tolist() == [0.0, 1.0, 2.5]
 
 
-@pytest.mark.parametrize(("grid", "bad"), [
-    ([0.0, 1.0, 1.0, 2.0], 1.0),  # repeated breakpoint (not strictly increasing)
-    ([0.0, 2.0, 1.0], 1.0),  # decreasing
-])
+@pytest.mark.parametrize(
+    ("grid", "bad"),
+    [
+        ([0.0, 1.0, 1.0, 2.0], 1.0),  # repeated breakpoint (not strictly increasing)
+        ([0.0, 2.0, 1.0], 1.0),  # decreasing
+    ],
+)
 def test_check_grid_rejects_non_increasing(grid, bad):
     with pytest.raises(EvsimInputError, match="strictly increasing") as info:
         check_grid(grid, source="cell.csv", field="soc")

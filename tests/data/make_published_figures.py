@@ -40,23 +40,46 @@ PRESETS = ("bmw-i3-2014-bev", "bmw-i3-2014-rex")
 #: Relative band of the per-cycle figures (see tests/test_published_figures.py).
 CYCLE_BAND_REL = 0.01
 
-TABLE4_KEYS = ("nedc", "ftp75", "sc03", "us06", "hwfet", "city_running", "city_fc",
-               "highway_running", "highway_fc", "combined_fc")
+TABLE4_KEYS = (
+    "nedc",
+    "ftp75",
+    "sc03",
+    "us06",
+    "hwfet",
+    "city_running",
+    "city_fc",
+    "highway_running",
+    "highway_fc",
+    "combined_fc",
+)
 
 #: Label figures: dotted path in ``evsim label --json`` -> decimals printed.
 LABEL_FIGURES = {
-    "epa.city_mpge": 1, "epa.highway_mpge": 1, "epa.combined_mpge": 1,
-    "epa.city_kwh_per_100mi": 2, "epa.highway_kwh_per_100mi": 2,
+    "epa.city_mpge": 1,
+    "epa.highway_mpge": 1,
+    "epa.combined_mpge": 1,
+    "epa.city_kwh_per_100mi": 2,
+    "epa.highway_kwh_per_100mi": 2,
     "epa.combined_kwh_per_100mi": 2,
-    "epa.range_mi": 1, "epa.city_range_mi": 1, "epa.highway_range_mi": 1,
-    "epa.raw_city_mpge": 1, "epa.raw_highway_mpge": 1,
+    "epa.range_mi": 1,
+    "epa.city_range_mi": 1,
+    "epa.highway_range_mi": 1,
+    "epa.raw_city_mpge": 1,
+    "epa.raw_highway_mpge": 1,
     "epa.usable_battery_energy_wh": -1,
-    "epa_5cycle_paper.city_wh_per_km": 1, "epa_5cycle_paper.highway_wh_per_km": 1,
-    "epa_5cycle_paper.combined_wh_per_km": 1, "epa_5cycle_paper.combined_mpge": 1,
-    "wltp.combined_wh_per_km": 1, "wltp.range_km": 1, "wltp.ube_wh": -1,
-    "wltp.ec_dc_wh_per_km": 1, "wltp.distance_to_break_off_km": 1,
+    "epa_5cycle_paper.city_wh_per_km": 1,
+    "epa_5cycle_paper.highway_wh_per_km": 1,
+    "epa_5cycle_paper.combined_wh_per_km": 1,
+    "epa_5cycle_paper.combined_mpge": 1,
+    "wltp.combined_wh_per_km": 1,
+    "wltp.range_km": 1,
+    "wltp.ube_wh": -1,
+    "wltp.ec_dc_wh_per_km": 1,
+    "wltp.distance_to_break_off_km": 1,
     "wltp.cycles_driven": 2,
-    "nedc.wh_per_km": 1, "nedc.range_km": 1, "nedc.battery_wh_per_km": 1,
+    "nedc.wh_per_km": 1,
+    "nedc.range_km": 1,
+    "nedc.battery_wh_per_km": 1,
     "nedc.cycles_driven": 2,
 }
 
@@ -75,8 +98,12 @@ def paper_figures() -> dict[str, int]:
     for row in range(4):
         spec[f"table2.{row}.p"] = 0
         spec[f"table2.{row}.i"] = 0
-        for key in ("distance_km", "wh_per_km", "max_speed_error_pos_kmh",
-                    "max_speed_error_neg_kmh"):
+        for key in (
+            "distance_km",
+            "wh_per_km",
+            "max_speed_error_pos_kmh",
+            "max_speed_error_neg_kmh",
+        ):
             spec[f"table2.{row}.{key}"] = 2
     return spec
 
@@ -89,8 +116,9 @@ def lookup(doc: Any, path: str) -> Any:
 
 
 def cli_json(*args: str) -> dict[str, Any]:
-    proc = subprocess.run([sys.executable, "-m", "evsim", *args, "--json"], check=True,
-                          capture_output=True, text=True)
+    proc = subprocess.run(
+        [sys.executable, "-m", "evsim", *args, "--json"], check=True, capture_output=True, text=True
+    )
     return json.loads(proc.stdout)
 
 
@@ -103,8 +131,10 @@ def rounded(doc: dict[str, Any], spec: dict[str, int]) -> dict[str, dict[str, fl
         # boundary would leave no room for round-off. Say so, to look at before storing.
         margin = 0.5 * 10.0 ** (-d) - abs(value - out[path]["value"])
         if margin < 1e-3 * 10.0 ** (-d):
-            print(f"warning: {path} = {value!r} is within 1e-3 of a unit of a rounding "
-                  "boundary", file=sys.stderr)
+            print(
+                f"warning: {path} = {value!r} is within 1e-3 of a unit of a rounding boundary",
+                file=sys.stderr,
+            )
     return out
 
 
@@ -113,27 +143,37 @@ def cycle_figures(preset: str) -> dict[str, dict[str, float]]:
     out = {}
     for name in evsim.list_cycles():
         s = evsim.simulate(vehicle, name, dt_s=DT_S).summary
-        out[name] = {"consumption_wh_per_km": round(s["consumption_wh_per_km"], 3),
-                     "soc_drop": round(s["soc_start"] - s["soc_end"], 7)}
+        out[name] = {
+            "consumption_wh_per_km": round(s["consumption_wh_per_km"], 3),
+            "soc_drop": round(s["soc_start"] - s["soc_end"], 7),
+        }
     return out
 
 
 def main() -> None:
     doc = {
         "about": "Figures evsim publishes, to their printed digits. Written by "
-                 "tests/data/make_published_figures.py; regenerate only when a figure "
-                 "changes on purpose.",
+        "tests/data/make_published_figures.py; regenerate only when a figure "
+        "changes on purpose.",
         "evsim_version": evsim.__version__,
         "dt_s": DT_S,
-        "paper": {"command": "python -m evsim paper --json",
-                  "figures": rounded(cli_json("paper"), paper_figures())},
-        "label": {p: {"command": f"python -m evsim label --vehicle {p} --json",
-                      "figures": rounded(cli_json("label", "--vehicle", p), LABEL_FIGURES)}
-                  for p in PRESETS},
-        "cycles": {"settings": "evsim.simulate(preset, cycle, dt_s=0.1): no auxiliary "
-                               "device, the preset's battery.soc_start and body.mass_kg",
-                   "band_rel": CYCLE_BAND_REL,
-                   "presets": {p: cycle_figures(p) for p in PRESETS}},
+        "paper": {
+            "command": "python -m evsim paper --json",
+            "figures": rounded(cli_json("paper"), paper_figures()),
+        },
+        "label": {
+            p: {
+                "command": f"python -m evsim label --vehicle {p} --json",
+                "figures": rounded(cli_json("label", "--vehicle", p), LABEL_FIGURES),
+            }
+            for p in PRESETS
+        },
+        "cycles": {
+            "settings": "evsim.simulate(preset, cycle, dt_s=0.1): no auxiliary "
+            "device, the preset's battery.soc_start and body.mass_kg",
+            "band_rel": CYCLE_BAND_REL,
+            "presets": {p: cycle_figures(p) for p in PRESETS},
+        },
     }
     OUT.write_text(json.dumps(doc, indent=1) + "\n", encoding="utf-8")
     print(f"wrote {OUT}")

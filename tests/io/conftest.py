@@ -20,8 +20,7 @@ MEASURED = Path(__file__).resolve().parents[2] / "data" / "measured"
 TUM_DIR = MEASURED / "tum_bmw_i3_trips"
 D3_DIR = MEASURED / "anl_d3_bmw_i3_2014"
 
-TUM_TRIPS = ("TripA01", "TripA02", "TripA03", "TripA04", "TripA05", "TripA06", "TripB02",
-             "TripB03")
+TUM_TRIPS = ("TripA01", "TripA02", "TripA03", "TripA04", "TripA05", "TripA06", "TripB02", "TripB03")
 D3_TESTS = ("61505014", "61505016", "61505017")
 
 
@@ -29,8 +28,11 @@ D3_TESTS = ("61505014", "61505016", "61505017")
 def _sample(name: str) -> Trip:
     import warnings
 
-    path = TUM_DIR / f"{name}.csv.gz" if name.startswith("Trip") else (
-        D3_DIR / f"{name} Test Data.txt.gz")
+    path = (
+        TUM_DIR / f"{name}.csv.gz"
+        if name.startswith("Trip")
+        else (D3_DIR / f"{name} Test Data.txt.gz")
+    )
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # data warnings are tested on their own
         return read_trip(path)
@@ -61,8 +63,15 @@ def write_tum(tmp_path: Path) -> Callable[..., Path]:
     ``folder`` writes into a sub-folder of tmp_path.
     """
 
-    def _write(name: str, header: Sequence[str], rows: Sequence[Sequence[object]], *,
-               encoding: str = "latin-1", gz: bool = False, folder: str = "") -> Path:
+    def _write(
+        name: str,
+        header: Sequence[str],
+        rows: Sequence[Sequence[object]],
+        *,
+        encoding: str = "latin-1",
+        gz: bool = False,
+        folder: str = "",
+    ) -> Path:
         d = tmp_path / folder
         d.mkdir(parents=True, exist_ok=True)
         data = _tum_text(header, rows).encode(encoding)

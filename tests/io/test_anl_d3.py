@@ -18,13 +18,23 @@ MI = 1609.344  # m, international mile
 MPH = 0.44704  # m/s
 PACK_WH = 60.0 * 360.0  # BMW i3 60 Ah at 360 V nominal
 
-HEADER = ["Time[sec]", "Test_Cell_Temp[C]", "Test_Cell_RH[%]", "Dyno_Speed[mph]",
-          "Dyno_Tractive_Effort[N]", "Phase_#", "Accelerator_Pedal_Position[%]",
-          "HV_Battery_SOC[%]", "HV_Battery_Current[A]", "HV_Battery_Voltage[V]",
-          "Motor_Speed[rpm]"]
+HEADER = [
+    "Time[sec]",
+    "Test_Cell_Temp[C]",
+    "Test_Cell_RH[%]",
+    "Dyno_Speed[mph]",
+    "Dyno_Tractive_Effort[N]",
+    "Phase_#",
+    "Accelerator_Pedal_Position[%]",
+    "HV_Battery_SOC[%]",
+    "HV_Battery_Current[A]",
+    "HV_Battery_Voltage[V]",
+    "Motor_Speed[rpm]",
+]
 
 
 # --------------------------------------------------------------------------- sample files
+
 
 def test_61505014_against_sources_md(sample_trip, measured_dir):
     trip = sample_trip("61505014")
@@ -33,8 +43,9 @@ def test_61505014_against_sources_md(sample_trip, measured_dir):
     assert trip.distance_km * 1000.0 / MI == pytest.approx(6.23, abs=0.005)
     # SOURCES.md: "1310 DC Wh" for the test (phase 1), given to 3 significant figures
     # (+-5 Wh); 1 % leaves room for how the publisher integrated at 10 Hz.
-    phase1 = read_anl_d3(measured_dir / "anl_d3_bmw_i3_2014" / "61505014 Test Data.txt.gz",
-                         phases=1)
+    phase1 = read_anl_d3(
+        measured_dir / "anl_d3_bmw_i3_2014" / "61505014 Test Data.txt.gz", phases=1
+    )
     assert phase1.measured_battery_energy_wh == pytest.approx(1310.0, rel=0.01)
     # The whole log from time 0 adds only the standstill before/after phase 1.
     assert trip.measured_battery_energy_wh == pytest.approx(1310.0, rel=0.01)
@@ -43,11 +54,14 @@ def test_61505014_against_sources_md(sample_trip, measured_dir):
     assert trip.grade_pct is None and trip.elevation_m is None and trip.aux_power_w is None
 
 
-@pytest.mark.parametrize(("name", "last_s", "phase1"), [
-    ("61505014", 549.999, (5.0, 535.899)),
-    ("61505016", 693.199, (1.0, 693.199)),
-    ("61505017", 811.999, (1.0, 801.999)),
-])
+@pytest.mark.parametrize(
+    ("name", "last_s", "phase1"),
+    [
+        ("61505014", 549.999, (5.0, 535.899)),
+        ("61505016", 693.199, (1.0, 693.199)),
+        ("61505017", 811.999, (1.0, 801.999)),
+    ],
+)
 def test_samples_time_restart_and_phase_spans(sample_trip, name, last_s, phase1):
     trip = sample_trip(name)
     # The log starts at -10.000 s at 10 Hz: 100 pre-test rows dropped, row 0.000 -> 0.
@@ -63,8 +77,9 @@ def test_samples_time_restart_and_phase_spans(sample_trip, name, last_s, phase1)
 
 
 def test_61505014_phase_selection_duration(measured_dir):
-    trip = read_anl_d3(measured_dir / "anl_d3_bmw_i3_2014" / "61505014 Test Data.txt.gz",
-                       phases=[1])
+    trip = read_anl_d3(
+        measured_dir / "anl_d3_bmw_i3_2014" / "61505014 Test Data.txt.gz", phases=[1]
+    )
     # Phase 1 runs from the row at 5.000 s to the row at 535.899 s.
     assert trip.duration_s == pytest.approx(535.899 - 5.0, abs=1e-9)
     assert trip.meta["time_origin_s"] == pytest.approx(5.0)
@@ -107,6 +122,7 @@ def test_sign_and_units_against_raw_rows(sample_trip):
 
 # --------------------------------------------------------------------------- synthetic tests
 
+
 def _row(t: float, phase: float, mph: float = 0.0, amps: float = 10.0) -> list[object]:
     return [f"{t:.3f}", 23.0, 40.0, mph, 0.0, phase, 0.0, 50.0, amps, 350.0, 0.0]
 
@@ -124,8 +140,10 @@ def test_assign_phases_nearest_edge():
 @pytest.fixture
 def multi_phase(write_d3):
     # time -0.2, -0.1 (pre-test), then 0.0 ... 1.4 s; phase 3 driven at 10 mph.
-    rows = [_row(-0.2 + 0.1 * i, p, mph=10.0 if e == 3 else 0.0)
-            for i, (p, e) in enumerate(zip(PHASES, EXPECTED, strict=True))]
+    rows = [
+        _row(-0.2 + 0.1 * i, p, mph=10.0 if e == 3 else 0.0)
+        for i, (p, e) in enumerate(zip(PHASES, EXPECTED, strict=True))
+    ]
     return write_d3("99999999 Test Data.txt", HEADER, rows)
 
 
@@ -178,8 +196,9 @@ def test_malformed_phases_argument(multi_phase, bad):
 
 
 def test_phases_need_a_phase_column(write_d3):
-    p = write_d3("1 Test Data.txt", ["Time[sec]", "Dyno_Speed[mph]"],
-                 [[0.0, 1.0], [0.1, 2.0], [0.2, 3.0]])
+    p = write_d3(
+        "1 Test Data.txt", ["Time[sec]", "Dyno_Speed[mph]"], [[0.0, 1.0], [0.1, 2.0], [0.2, 3.0]]
+    )
     trip = read_anl_d3(p)
     assert trip.battery_power_w is None and trip.soc is None
     with pytest.raises(EvsimInputError, match=r"1 Test Data\.txt.*Phase_#"):
@@ -198,13 +217,16 @@ def test_speed_noise_zeroed_but_real_negative_rejected(write_d3):
     assert "row 4" in str(err.value)
 
 
-@pytest.mark.parametrize(("edit", "field"), [
-    (lambda r: r[2].__setitem__(0, "0.050"), "Time[sec]"),
-    (lambda r: r[2].__setitem__(0, "abc"), "Time[sec]"),
-    (lambda r: r[1].__setitem__(3, "nan"), "Dyno_Speed[mph]"),
-    (lambda r: r[1].__setitem__(8, "x1"), "HV_Battery_Current[A]"),
-    (lambda r: r[1].__setitem__(5, -1), "Phase_#"),
-])
+@pytest.mark.parametrize(
+    ("edit", "field"),
+    [
+        (lambda r: r[2].__setitem__(0, "0.050"), "Time[sec]"),
+        (lambda r: r[2].__setitem__(0, "abc"), "Time[sec]"),
+        (lambda r: r[1].__setitem__(3, "nan"), "Dyno_Speed[mph]"),
+        (lambda r: r[1].__setitem__(8, "x1"), "HV_Battery_Current[A]"),
+        (lambda r: r[1].__setitem__(5, -1), "Phase_#"),
+    ],
+)
 def test_bad_values(write_d3, edit, field):
     rows = [_row(0.1 * i, 1) for i in range(4)]
     edit(rows)

@@ -10,11 +10,14 @@ from evsim.errors import EvsimInputError
 from evsim.io import read_generic_csv, read_trip
 
 
-@pytest.mark.parametrize(("col", "value", "mps"), [
-    ("speed_mps", 10.0, 10.0),
-    ("speed_kmh", 36.0, 10.0),
-    ("speed_mph", 10.0, 4.4704),  # international mile: 1609.344 m / 3600 s
-])
+@pytest.mark.parametrize(
+    ("col", "value", "mps"),
+    [
+        ("speed_mps", 10.0, 10.0),
+        ("speed_kmh", 36.0, 10.0),
+        ("speed_mph", 10.0, 4.4704),  # international mile: 1609.344 m / 3600 s
+    ],
+)
 def test_speed_units(write_file, col, value, mps):
     p = write_file("u.csv", f"time_s,{col}\n0,{value}\n2,{value}\n")
     trip = read_generic_csv(p)
@@ -25,10 +28,12 @@ def test_speed_units(write_file, col, value, mps):
 
 
 def test_all_optional_columns_and_ignored_extra(write_file):
-    text = ("time_s, speed_kmh, grade_pct, aux_power_w, ambient_c, battery_power_w, soc, "
-            "battery_temp_c, driver_mood\n"
-            "10, 0, 2.0, 500, -5.0, 1000, 0.9, 15, happy\n"
-            "11, 36, 2.0, 500, -5.0, 3000, 0.9, 15, calm\n")
+    text = (
+        "time_s, speed_kmh, grade_pct, aux_power_w, ambient_c, battery_power_w, soc, "
+        "battery_temp_c, driver_mood\n"
+        "10, 0, 2.0, 500, -5.0, 1000, 0.9, 15, happy\n"
+        "11, 36, 2.0, 500, -5.0, 3000, 0.9, 15, calm\n"
+    )
     trip = read_generic_csv(write_file("all.csv", text))
     assert trip.time_s == pytest.approx([0.0, 1.0])  # shifted to start at 0
     assert trip.meta["time_offset_s"] == 10.0
@@ -49,16 +54,20 @@ def test_all_optional_columns_and_ignored_extra(write_file):
 
 def test_power_from_voltage_and_current(write_file):
     # current positive = discharge: 350 V * 20 A = 7000 W, -5 A -> -1750 W (charging)
-    p = write_file("vi.csv", "time_s,speed_mps,battery_voltage_v,battery_current_a\n"
-                             "0,1,350,20\n1,1,350,-5\n")
+    p = write_file(
+        "vi.csv", "time_s,speed_mps,battery_voltage_v,battery_current_a\n0,1,350,20\n1,1,350,-5\n"
+    )
     trip = read_generic_csv(p)
     assert trip.battery_power_w == pytest.approx([7000.0, -1750.0])
     assert trip.meta["battery_power_from"] == "battery_voltage_v * battery_current_a"
 
 
 def test_power_column_preferred_over_vi(write_file):
-    p = write_file("both.csv", "time_s,speed_mps,battery_power_w,battery_voltage_v,"
-                               "battery_current_a\n0,1,100,350,20\n1,1,100,350,20\n")
+    p = write_file(
+        "both.csv",
+        "time_s,speed_mps,battery_power_w,battery_voltage_v,"
+        "battery_current_a\n0,1,100,350,20\n1,1,100,350,20\n",
+    )
     assert read_generic_csv(p).battery_power_w == pytest.approx([100.0, 100.0])
 
 
@@ -94,8 +103,10 @@ def test_semicolon_and_gzip(write_file):
     assert trip.speed_mps == pytest.approx([5.0, 5.0])
 
 
-GOOD = "time_s,speed_kmh,aux_power_w,ambient_c,grade_pct\n0,10,100,20,1\n1,20,100,20,1\n" \
-       "2,30,100,20,1\n"
+GOOD = (
+    "time_s,speed_kmh,aux_power_w,ambient_c,grade_pct\n0,10,100,20,1\n1,20,100,20,1\n"
+    "2,30,100,20,1\n"
+)
 
 
 def _with(row: int, col: int, value: str) -> str:
@@ -106,24 +117,27 @@ def _with(row: int, col: int, value: str) -> str:
     return "\n".join(lines) + "\n"
 
 
-@pytest.mark.parametrize(("text", "field", "needle"), [
-    ("", "header", "empty"),
-    ("time_s,speed_kmh\n", "time_s", "no data rows"),
-    ("time_s,speed_kmh\n0,10\n", "time_s", "at least 2 rows"),
-    (_with(2, 1, "NaN"), "speed_kmh", "row 3"),
-    (_with(2, 1, ""), "speed_kmh", "row 3"),
-    (_with(3, 0, "two"), "time_s", "row 4"),
-    (_with(1, 0, "-1"), "time_s", "negative"),
-    (_with(3, 0, "1"), "time_s", "strictly increase"),
-    (_with(2, 1, "-0.1"), "speed_kmh", "negative"),
-    (_with(2, 2, "-50"), "aux_power_w", "row 3"),
-    (_with(2, 3, "85"), "ambient_c", "row 3"),
-    (_with(3, 4, "120"), "grade_pct", "row 4"),
-    ("speed_kmh\n1\n2\n", "time_s", "missing column"),
-    ("time_s,velocity\n0,1\n1,2\n", "speed", "missing speed column"),
-    ("time_s,speed_kmh,speed_mph\n0,1,1\n1,2,2\n", "speed_mph", "several speed columns"),
-    ("time_s,speed_kmh\n0,1\n1,2,3\n", None, "header columns"),
-])
+@pytest.mark.parametrize(
+    ("text", "field", "needle"),
+    [
+        ("", "header", "empty"),
+        ("time_s,speed_kmh\n", "time_s", "no data rows"),
+        ("time_s,speed_kmh\n0,10\n", "time_s", "at least 2 rows"),
+        (_with(2, 1, "NaN"), "speed_kmh", "row 3"),
+        (_with(2, 1, ""), "speed_kmh", "row 3"),
+        (_with(3, 0, "two"), "time_s", "row 4"),
+        (_with(1, 0, "-1"), "time_s", "negative"),
+        (_with(3, 0, "1"), "time_s", "strictly increase"),
+        (_with(2, 1, "-0.1"), "speed_kmh", "negative"),
+        (_with(2, 2, "-50"), "aux_power_w", "row 3"),
+        (_with(2, 3, "85"), "ambient_c", "row 3"),
+        (_with(3, 4, "120"), "grade_pct", "row 4"),
+        ("speed_kmh\n1\n2\n", "time_s", "missing column"),
+        ("time_s,velocity\n0,1\n1,2\n", "speed", "missing speed column"),
+        ("time_s,speed_kmh,speed_mph\n0,1,1\n1,2,2\n", "speed_mph", "several speed columns"),
+        ("time_s,speed_kmh\n0,1\n1,2,3\n", None, "header columns"),
+    ],
+)
 def test_bad_input(write_file, text, field, needle):
     p = write_file("bad_trip.csv", text)
     with pytest.raises(EvsimInputError) as err:

@@ -40,8 +40,10 @@ def gpx(points: list[dict], version: str = "1.1", extra_ns: str = "") -> str:
         inner += p.get("inner", "")
         body.append(f'<trkpt lat="{p["lat"]}" lon="{p["lon"]}">{inner}</trkpt>')
     ns = f' xmlns="{NS[version]}"' if version in NS else ""
-    return (f'<?xml version="1.0" encoding="UTF-8"?>\n<gpx version="{version}" creator="test"'
-            f'{ns}{extra_ns}><trk><name>t</name><trkseg>{"".join(body)}</trkseg></trk></gpx>\n')
+    return (
+        f'<?xml version="1.0" encoding="UTF-8"?>\n<gpx version="{version}" creator="test"'
+        f"{ns}{extra_ns}><trk><name>t</name><trkseg>{''.join(body)}</trkseg></trk></gpx>\n"
+    )
 
 
 def iso(seconds: float) -> str:
@@ -50,8 +52,15 @@ def iso(seconds: float) -> str:
 
 def equator_track(steps_m: list[float], dt_s: float = 1.0, ele: list[float] | None = None):
     lon = np.concatenate([[0.0], np.cumsum([deg(d) for d in steps_m])])
-    return [{"lat": 0.0, "lon": f"{x:.12f}", "time": iso(i * dt_s),
-             "ele": None if ele is None else ele[i]} for i, x in enumerate(lon)]
+    return [
+        {
+            "lat": 0.0,
+            "lon": f"{x:.12f}",
+            "time": iso(i * dt_s),
+            "ele": None if ele is None else ele[i],
+        }
+        for i, x in enumerate(lon)
+    ]
 
 
 @pytest.mark.parametrize("version", ["1.0", "1.1", "none"])
@@ -62,8 +71,7 @@ def test_speed_from_position_known_spacing(write_file, version):
     trip = read_gpx(p)
     assert trip.format == "gpx" and trip.name == "walk"
     assert trip.time_s == pytest.approx(np.arange(11.0))
-    assert trip.speed_mps == pytest.approx([10, 10, 10, 10, 10, 15, 20, 20, 20, 20, 20],
-                                           abs=1e-6)
+    assert trip.speed_mps == pytest.approx([10, 10, 10, 10, 10, 15, 20, 20, 20, 20, 20], abs=1e-6)
     # 150 m in all; with even time steps the trapezoid of the central speeds is exact.
     assert trip.distance_km == pytest.approx(0.150, abs=1e-8)
     assert trip.elevation_m is None
@@ -73,9 +81,11 @@ def test_speed_from_position_known_spacing(write_file, version):
 def test_meridian_uneven_steps_with_elevation(write_file):
     # Along the meridian through Munich: 30 m in 2 s, then 30 m in 3 s.
     lat0 = 48.137
-    pts = [{"lat": lat0, "lon": 11.575, "time": iso(0), "ele": 520.0},
-           {"lat": lat0 + deg(30.0), "lon": 11.575, "time": iso(2), "ele": 521.0},
-           {"lat": lat0 + deg(60.0), "lon": 11.575, "time": iso(5), "ele": 523.5}]
+    pts = [
+        {"lat": lat0, "lon": 11.575, "time": iso(0), "ele": 520.0},
+        {"lat": lat0 + deg(30.0), "lon": 11.575, "time": iso(2), "ele": 521.0},
+        {"lat": lat0 + deg(60.0), "lon": 11.575, "time": iso(5), "ele": 523.5},
+    ]
     trip = read_gpx(write_file("m.gpx", gpx(pts)))
     assert trip.speed_mps == pytest.approx([15.0, 60.0 / 5.0, 10.0], abs=1e-6)
     assert trip.elevation_m == pytest.approx([520.0, 521.0, 523.5])
@@ -88,8 +98,10 @@ def test_speed_extensions_used(write_file):
     tpx = ' xmlns:gpxtpx="http://www.garmin.com/xmlschemas/TrackPointExtension/v2"'
     pts = equator_track([10.0, 10.0, 10.0])
     for p, v in zip(pts, (1.5, 2.5, 3.5, 4.5), strict=True):
-        p["inner"] = (f"<extensions><gpxtpx:TrackPointExtension><gpxtpx:speed>{v}"
-                      "</gpxtpx:speed></gpxtpx:TrackPointExtension></extensions>")
+        p["inner"] = (
+            f"<extensions><gpxtpx:TrackPointExtension><gpxtpx:speed>{v}"
+            "</gpxtpx:speed></gpxtpx:TrackPointExtension></extensions>"
+        )
     trip = read_gpx(write_file("ext.gpx", gpx(pts, "1.1", tpx)))
     assert trip.speed_mps == pytest.approx([1.5, 2.5, 3.5, 4.5])
     assert trip.meta["speed_source"] == "speed element"
@@ -103,9 +115,9 @@ def test_speed_extensions_used(write_file):
 
 def test_time_zone_offsets_and_fractional_seconds(write_file):
     pts = equator_track([5.0, 5.0])
-    pts[0]["time"] = "2021-05-04T10:30:00+02:00"     # = 08:30:00Z
+    pts[0]["time"] = "2021-05-04T10:30:00+02:00"  # = 08:30:00Z
     pts[1]["time"] = "2021-05-04T08:30:00.500Z"
-    pts[2]["time"] = "2021-05-04T03:30:01-05:00"     # = 08:30:01Z
+    pts[2]["time"] = "2021-05-04T03:30:01-05:00"  # = 08:30:01Z
     trip = read_gpx(write_file("tz.gpx", gpx(pts)))
     assert trip.time_s == pytest.approx([0.0, 0.5, 1.0])
     assert trip.speed_mps == pytest.approx([10.0, 10.0, 10.0])
@@ -139,22 +151,36 @@ def test_gzipped_gpx_detected(write_file):
     assert trip.distance_km == pytest.approx(0.020, abs=1e-9)
 
 
-@pytest.mark.parametrize(("doc", "field"), [
-    (gpx([{"lat": 0, "lon": 0}, {"lat": 0, "lon": 0.001}]), "time"),
-    (gpx([{"lat": 0, "lon": 0, "time": iso(0)}]), "time"),
-    (gpx([]), "trkpt"),
-    (gpx([{"lat": 95, "lon": 0, "time": iso(0)}, {"lat": 0, "lon": 0, "time": iso(1)}]), "lat"),
-    (gpx([{"lat": 0, "lon": "east", "time": iso(0)}, {"lat": 0, "lon": 0, "time": iso(1)}]),
-     "lon"),
-    (gpx([{"lat": 0, "lon": 0, "time": "yesterday"}, {"lat": 0, "lon": 0, "time": iso(1)}]),
-     "time"),
-    (gpx([{"lat": 0, "lon": 0, "time": iso(5)}, {"lat": 0, "lon": 0, "time": iso(1)}]), "time"),
-    (gpx([{"lat": 0, "lon": 0, "time": iso(0), "ele": "high"},
-          {"lat": 0, "lon": 0, "time": iso(1)}]), "ele"),
-    ("<gpx><trk><trkseg><trkpt lat='0' lon='0'>", "gpx"),
-    ("<kml></kml>", "gpx"),
-    ("", "gpx"),
-])
+@pytest.mark.parametrize(
+    ("doc", "field"),
+    [
+        (gpx([{"lat": 0, "lon": 0}, {"lat": 0, "lon": 0.001}]), "time"),
+        (gpx([{"lat": 0, "lon": 0, "time": iso(0)}]), "time"),
+        (gpx([]), "trkpt"),
+        (gpx([{"lat": 95, "lon": 0, "time": iso(0)}, {"lat": 0, "lon": 0, "time": iso(1)}]), "lat"),
+        (
+            gpx([{"lat": 0, "lon": "east", "time": iso(0)}, {"lat": 0, "lon": 0, "time": iso(1)}]),
+            "lon",
+        ),
+        (
+            gpx([{"lat": 0, "lon": 0, "time": "yesterday"}, {"lat": 0, "lon": 0, "time": iso(1)}]),
+            "time",
+        ),
+        (gpx([{"lat": 0, "lon": 0, "time": iso(5)}, {"lat": 0, "lon": 0, "time": iso(1)}]), "time"),
+        (
+            gpx(
+                [
+                    {"lat": 0, "lon": 0, "time": iso(0), "ele": "high"},
+                    {"lat": 0, "lon": 0, "time": iso(1)},
+                ]
+            ),
+            "ele",
+        ),
+        ("<gpx><trk><trkseg><trkpt lat='0' lon='0'>", "gpx"),
+        ("<kml></kml>", "gpx"),
+        ("", "gpx"),
+    ],
+)
 def test_bad_gpx(write_file, doc, field):
     p = write_file("bad.gpx", doc)
     with pytest.raises(EvsimInputError) as err:

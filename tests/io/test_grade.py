@@ -122,7 +122,7 @@ def test_standstill_with_wild_elevation_jitter(road):
     parked = v == 0.0
     z[parked] += np.random.default_rng(3).normal(0.0, 5.0, parked.sum())
     g = grade_from_elevation(t, v, z)
-    on_flat = (np.abs(s - 2500.0) < 50.0)
+    on_flat = np.abs(s - 2500.0) < 50.0
     assert np.max(np.abs(g[on_flat])) < 1.0
 
 
@@ -151,13 +151,16 @@ def test_glitch_clipped():
     assert np.max(np.abs(grade_from_elevation(t, v, z, window_m=100.0, max_grade_pct=None))) > 30
 
 
-@pytest.mark.parametrize(("args", "field"), [
-    (([0, 1, 1], [1, 1, 1], [0, 0, 0]), "time_s"),
-    (([0, 1, 2], [1, -1, 1], [0, 0, 0]), "speed_mps"),
-    (([0, 1, 2], [1, 1], [0, 0, 0]), "speed_mps"),
-    (([0, 1, 2], [1, 1, 1], [0, np.nan, 0]), "elevation_m"),
-    (([0], [1], [0]), "time_s"),
-])
+@pytest.mark.parametrize(
+    ("args", "field"),
+    [
+        (([0, 1, 1], [1, 1, 1], [0, 0, 0]), "time_s"),
+        (([0, 1, 2], [1, -1, 1], [0, 0, 0]), "speed_mps"),
+        (([0, 1, 2], [1, 1], [0, 0, 0]), "speed_mps"),
+        (([0, 1, 2], [1, 1, 1], [0, np.nan, 0]), "elevation_m"),
+        (([0], [1], [0]), "time_s"),
+    ],
+)
 def test_bad_arguments(args, field):
     with pytest.raises(EvsimInputError, match=field):
         grade_from_elevation(*args)
@@ -166,13 +169,17 @@ def test_bad_arguments(args, field):
 
 
 @settings(max_examples=30, deadline=None)
-@given(grade=st.floats(-12.0, 12.0), speed=st.floats(2.0, 35.0),
-       stop_at=st.integers(50, 250), window=st.floats(50.0, 400.0))
+@given(
+    grade=st.floats(-12.0, 12.0),
+    speed=st.floats(2.0, 35.0),
+    stop_at=st.integers(50, 250),
+    window=st.floats(50.0, 400.0),
+)
 def test_steady_slope_is_exact(grade, speed, stop_at, window):
     # A constant slope passes the smoothing unchanged, ends and standstill included.
     t = np.arange(0.0, 300.0, 1.0)
     v = np.full(t.size, speed)
-    v[stop_at:stop_at + 20] = 0.0
+    v[stop_at : stop_at + 20] = 0.0
     s = np.concatenate([[0.0], np.cumsum(0.5 * (v[1:] + v[:-1]))])
     g = grade_from_elevation(t, v, 300.0 + s * grade / 100.0, window_m=window)
     assert g == pytest.approx(np.full(t.size, grade), abs=1e-6)

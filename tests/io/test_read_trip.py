@@ -15,9 +15,11 @@ from evsim.cycles import Cycle
 from evsim.errors import EvsimInputError
 from evsim.io import FORMATS, Trip, detect_format, read_trip
 
-ATTRIBUTION = ("This data is from the Downloadable Dynamometer Database and was generated at "
-               "the Advanced Powertrain Research Facility (APRF) at Argonne National "
-               "Laboratory under the funding and guidance of the U.S. Department of Energy.")
+ATTRIBUTION = (
+    "This data is from the Downloadable Dynamometer Database and was generated at "
+    "the Advanced Powertrain Research Facility (APRF) at Argonne National "
+    "Laboratory under the funding and guidance of the U.S. Department of Energy."
+)
 
 SAMPLES = [
     ("tum_bmw_i3_trips/TripA01.csv.gz", "tum"),
@@ -41,8 +43,7 @@ def test_detection_of_synthetic_files(write_file):
     d3 = write_file("b.csv", "Time[sec]\tDyno_Speed[mph]\r\n0\t0\r\n0.1\t1\r\n")
     gen = write_file("c.dat", "time_s,speed_mps\n0,0\n1,1\n")
     xml = write_file("d.xml", '<?xml version="1.0"?><gpx version="1.1"></gpx>')
-    assert [detect_format(p) for p in (tum, d3, gen, xml)] == ["tum", "anl_d3", "generic",
-                                                               "gpx"]
+    assert [detect_format(p) for p in (tum, d3, gen, xml)] == ["tum", "anl_d3", "generic", "gpx"]
     assert read_trip(tum).format == "tum"
     assert read_trip(d3).format == "anl_d3"
     assert read_trip(gen).format == "generic"
@@ -67,8 +68,7 @@ def test_phases_rejected_for_other_formats(measured_dir, rel, write_file):
 
 
 def test_d3_phases_through_read_trip(measured_dir):
-    trip = read_trip(measured_dir / "anl_d3_bmw_i3_2014" / "61505017 Test Data.txt.gz",
-                     phases=[1])
+    trip = read_trip(measured_dir / "anl_d3_bmw_i3_2014" / "61505017 Test Data.txt.gz", phases=[1])
     # Phase 1 of 61505017: rows 1.000 s (0.894) to 801.999 s (0.931), by the raw file.
     assert trip.duration_s == pytest.approx(800.999, abs=1e-9)
     with pytest.raises(EvsimInputError, match=r"61505017 Test Data\.txt\.gz.*unknown phase 2"):
@@ -114,6 +114,7 @@ def test_gzip_is_transparent(measured_dir, tmp_path):
 
 # --------------------------------------------------------------------------- Trip
 
+
 def test_trip_to_cycle_from_sample(sample_trip):
     trip = sample_trip("TripA01")
     cycle = trip.to_cycle()
@@ -122,8 +123,9 @@ def test_trip_to_cycle_from_sample(sample_trip):
     assert cycle.distance_km == pytest.approx(trip.distance_km)
     assert cycle.aux_power_w is not None and cycle.ambient_c is not None
     # grade from the map elevation: 574 m at the start, 565 m at the end (raw file)
-    s = np.concatenate([[0.0], np.cumsum(np.diff(trip.time_s) * 0.5
-                                          * (trip.speed_mps[1:] + trip.speed_mps[:-1]))])
+    s = np.concatenate(
+        [[0.0], np.cumsum(np.diff(trip.time_s) * 0.5 * (trip.speed_mps[1:] + trip.speed_mps[:-1]))]
+    )
     gm = 0.5 * (cycle.grade_pct[1:] + cycle.grade_pct[:-1]) / 100.0
     assert float(np.sum(gm * np.diff(s))) == pytest.approx(565.0 - 574.0, abs=1.0)
     assert np.max(np.abs(cycle.grade_pct)) < 10.0
@@ -144,8 +146,14 @@ def test_trip_validation():
     with pytest.raises(EvsimInputError, match="strictly increase"):
         Trip("x", "x.csv", "generic", np.array([0.0, 0.0]), np.array([0.0, 0.0]))
     with pytest.raises(EvsimInputError, match=r"soc.*3 points"):
-        Trip("x", "x.csv", "generic", np.array([0.0, 1.0]), np.array([0.0, 0.0]),
-             soc=np.array([1.0, 1.0, 1.0]))
+        Trip(
+            "x",
+            "x.csv",
+            "generic",
+            np.array([0.0, 1.0]),
+            np.array([0.0, 0.0]),
+            soc=np.array([1.0, 1.0, 1.0]),
+        )
     with pytest.raises(EvsimInputError, match="format"):
         Trip("x", "x.csv", "kml", np.array([0.0, 1.0]), np.array([0.0, 0.0]))
     with pytest.raises(EvsimInputError, match="speed_mps"):
@@ -155,8 +163,14 @@ def test_trip_validation():
 def test_trip_quantities_by_hand():
     # 0 -> 10 m/s in 10 s, 10 s at 10 m/s: 50 m + 100 m; 2 kW then 4 kW linear
     t = np.array([0.0, 10.0, 20.0])
-    trip = Trip("h", "h.csv", "generic", t, np.array([0.0, 10.0, 10.0]),
-                battery_power_w=np.array([2000.0, 3000.0, 4000.0]))
+    trip = Trip(
+        "h",
+        "h.csv",
+        "generic",
+        t,
+        np.array([0.0, 10.0, 10.0]),
+        battery_power_w=np.array([2000.0, 3000.0, 4000.0]),
+    )
     assert trip.distance_km == pytest.approx(0.150)
     assert trip.duration_s == 20.0
     assert trip.measured_battery_energy_wh == pytest.approx(60000.0 / 3600.0)
@@ -175,10 +189,12 @@ def test_cycle_from_a_d3_trip(sample_trip):
 
 # --------------------------------------------------------------------------- sample copies
 
+
 def test_sample_copies_match_sources_md(measured_dir):
     text = (measured_dir / "SOURCES.md").read_text(encoding="utf-8")
-    listed = dict((m.group(2), m.group(1))
-                  for m in re.finditer(r"^([0-9a-f]{64})  (.+)$", text, re.MULTILINE))
+    listed = dict(
+        (m.group(2), m.group(1)) for m in re.finditer(r"^([0-9a-f]{64})  (.+)$", text, re.MULTILINE)
+    )
     assert len(listed) == 13
     assert ATTRIBUTION in text  # the D3 publisher's sentence, verbatim
     for rel, digest in listed.items():

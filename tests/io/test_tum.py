@@ -14,8 +14,7 @@ import pytest
 from evsim.errors import EvsimInputError
 from evsim.io import MeasuredDataWarning, read_trip, read_tum
 
-TRIPS = ("TripA01", "TripA02", "TripA03", "TripA04", "TripA05", "TripA06", "TripB02",
-         "TripB03")
+TRIPS = ("TripA01", "TripA02", "TripA03", "TripA04", "TripA05", "TripA06", "TripB02", "TripB03")
 
 # Overview.csv (TUM): distance [km], duration [min], battery temperature start/end [degC],
 # ambient temperature at start [degC], target cabin temperature [degC].
@@ -31,24 +30,44 @@ OVERVIEW = {
 }
 
 # Column counts per file (SOURCES.md: 28 in A01/A02, 23 in A03-A06, 48 in the B trips).
-N_COLUMNS = {"TripA01": 28, "TripA02": 28, "TripA03": 23, "TripA04": 23, "TripA05": 23,
-             "TripA06": 23, "TripB02": 48, "TripB03": 48}
+N_COLUMNS = {
+    "TripA01": 28,
+    "TripA02": 28,
+    "TripA03": 23,
+    "TripA04": 23,
+    "TripA05": 23,
+    "TripA06": 23,
+    "TripB02": 48,
+    "TripB03": 48,
+}
 
 # BMW i3 60 Ah: 96 cells in series at 3.75 V nominal -> 360 V; 60 Ah * 360 V = 21.6 kWh.
 PACK_WH = 60.0 * 360.0
 
-BASE_HEADER = ["Time [s]", "Velocity [km/h]", "Elevation [m]", "Battery Voltage [V]",
-               "Battery Current [A]", "SoC [%]", "Heating Power CAN [kW]", "AirCon Power [kW]",
-               "Ambient Temperature [°C]", "Battery Temperature [°C]"]
+BASE_HEADER = [
+    "Time [s]",
+    "Velocity [km/h]",
+    "Elevation [m]",
+    "Battery Voltage [V]",
+    "Battery Current [A]",
+    "SoC [%]",
+    "Heating Power CAN [kW]",
+    "AirCon Power [kW]",
+    "Ambient Temperature [°C]",
+    "Battery Temperature [°C]",
+]
 
 
 def _rows(n: int = 5, speed_kmh: float = 36.0, current: float = -10.0) -> list[list[object]]:
     """n rows at 10 Hz: 36 km/h, 400 V, the given current, 1.0 kW heating, 0.5 kW A/C."""
-    return [[round(0.1 * i, 1), speed_kmh, 500, 400.0, current, 80.0, 1.0, 0.5, 20.0, 25.0]
-            for i in range(n)]
+    return [
+        [round(0.1 * i, 1), speed_kmh, 500, 400.0, current, 80.0, 1.0, 0.5, 20.0, 25.0]
+        for i in range(n)
+    ]
 
 
 # --------------------------------------------------------------------------- sample files
+
 
 @pytest.mark.parametrize("name", TRIPS)
 def test_sample_distance_duration_temperatures_match_overview(sample_trip, name):
@@ -129,8 +148,10 @@ def test_sign_conventions_on_a_sample(sample_trip):
     assert trip.meta["heating_source"] == "Heating Power CAN [kW]"
 
 
-@pytest.mark.parametrize(("name", "stale"), [("TripA01", False), ("TripA04", False),
-                                             ("TripA06", True), ("TripA05", True)])
+@pytest.mark.parametrize(
+    ("name", "stale"),
+    [("TripA01", False), ("TripA04", False), ("TripA06", True), ("TripA05", True)],
+)
 def test_stale_can_heating_is_replaced(measured_dir, name, stale):
     # TripA06 reports 5.3 kW CAN heating for the whole 26-31 degC drive while the battery
     # delivers about 1.1 kW in total at standstill: that channel cannot be right.
@@ -174,6 +195,7 @@ def test_columns_present_per_variant(sample_trip):
 
 # --------------------------------------------------------------------------- synthetic files
 
+
 def test_synthetic_values_and_signs(write_tum):
     p = write_tum("TripX01.csv", BASE_HEADER, _rows(n=11))
     trip = read_tum(p)
@@ -197,9 +219,18 @@ def test_charging_current_gives_negative_power(write_tum):
 def test_header_variants(write_tum):
     # Typo, trailing spaces, another case, a duplicated header (the first one counts),
     # UTF-8 instead of latin-1.
-    header = ["Time [s] ", "velocity [KM/H]", "Velocity [km/h]", "max. SoC [%)",
-              "Regenerative Braking Signal ", "Battery Voltage [V]", "Battery Current [A] ",
-              "SoC [%)", "AirCon Power [kW]", "Ambient Temperature [°C] "]
+    header = [
+        "Time [s] ",
+        "velocity [KM/H]",
+        "Velocity [km/h]",
+        "max. SoC [%)",
+        "Regenerative Braking Signal ",
+        "Battery Voltage [V]",
+        "Battery Current [A] ",
+        "SoC [%)",
+        "AirCon Power [kW]",
+        "Ambient Temperature [°C] ",
+    ]
     rows = [[0.1 * i, 18.0, 99.0, 90, 0, 400, -5, 50, 0.25, 12.5] for i in range(4)]
     for enc in ("latin-1", "utf-8"):
         trip = read_tum(write_tum(f"TripV_{enc}.csv", header, rows, encoding=enc))
@@ -213,11 +244,19 @@ def test_header_variants(write_tum):
 
 
 def test_only_time_and_speed(write_tum):
-    trip = read_tum(write_tum("TripMin.csv", ["Time [s]", "Velocity [km/h]"],
-                              [[0, 0], [0.1, 3.6], [0.2, 7.2]]))
+    trip = read_tum(
+        write_tum("TripMin.csv", ["Time [s]", "Velocity [km/h]"], [[0, 0], [0.1, 3.6], [0.2, 7.2]])
+    )
     assert trip.speed_mps == pytest.approx([0.0, 1.0, 2.0])
-    for name in ("elevation_m", "aux_power_w", "ambient_c", "battery_power_w", "soc",
-                 "battery_temp_c", "grade_pct"):
+    for name in (
+        "elevation_m",
+        "aux_power_w",
+        "ambient_c",
+        "battery_power_w",
+        "soc",
+        "battery_temp_c",
+        "grade_pct",
+    ):
         assert getattr(trip, name) is None
     assert trip.measured_battery_energy_wh is None
     assert trip.to_cycle().grade_pct is None
@@ -232,17 +271,20 @@ def test_heating_without_aircon_and_voltage_without_current(write_tum):
 
 def test_blank_cells_in_optional_columns_are_interpolated(write_tum):
     rows = _rows(n=5)
-    rows[2][6] = None   # Heating Power CAN blank -> interpolated 1.0 kW
+    rows[2][6] = None  # Heating Power CAN blank -> interpolated 1.0 kW
     rows[1][7] = "NaN"  # AirCon NaN -> 0.5 kW
-    rows[2][9] = ""     # battery temperature blank
-    rows[0][8] = None   # ambient blank at the start -> nearest valid value
+    rows[2][9] = ""  # battery temperature blank
+    rows[0][8] = None  # ambient blank at the start -> nearest valid value
     trip = read_tum(write_tum("TripNaN.csv", BASE_HEADER, rows))
     assert trip.aux_power_w == pytest.approx(np.full(5, 1500.0))
     assert trip.battery_temp_c[2] == 25.0
     assert trip.ambient_c[0] == 20.0
-    assert trip.meta["filled"] == {"Heating Power CAN [kW]": 1, "AirCon Power [kW]": 1,
-                                   "Ambient Temperature [°C]": 1,
-                                   "Battery Temperature [°C]": 1}
+    assert trip.meta["filled"] == {
+        "Heating Power CAN [kW]": 1,
+        "AirCon Power [kW]": 1,
+        "Ambient Temperature [°C]": 1,
+        "Battery Temperature [°C]": 1,
+    }
 
 
 def test_out_of_range_channel_value_treated_as_missing(write_tum):
@@ -265,15 +307,24 @@ def test_exact_duplicate_row_dropped_and_offset_time(write_tum):
 def test_heating_fallback_on_synthetic_stale_channel(write_tum):
     # 20 s parked: battery 1000 W (400 V, -2.5 A); CAN says 5 kW heating, the request says
     # 300 W, A/C 0.2 kW. Balance: 1000-5000-200 = -4200 W (fails), 1000-300-200 = +500 W.
-    header = ["Time [s]", "Velocity [km/h]", "Battery Voltage [V]", "Battery Current [A]",
-              "Heating Power CAN [kW]", "Requested Heating Power [W]", "AirCon Power [kW]"]
+    header = [
+        "Time [s]",
+        "Velocity [km/h]",
+        "Battery Voltage [V]",
+        "Battery Current [A]",
+        "Heating Power CAN [kW]",
+        "Requested Heating Power [W]",
+        "AirCon Power [kW]",
+    ]
     rows = [[round(0.1 * i, 1), 0, 400, -2.5, 5.0, 300, 0.2] for i in range(201)]
     p = write_tum("TripS.csv", header, rows)
     with pytest.warns(MeasuredDataWarning, match="Requested Heating Power"):
         trip = read_tum(p)
     assert trip.aux_power_w == pytest.approx(np.full(201, 500.0))
-    assert trip.meta["hvac_check"]["residual_w"] == {"Heating Power CAN [kW]": -4200,
-                                                      "Requested Heating Power [W]": 500}
+    assert trip.meta["hvac_check"]["residual_w"] == {
+        "Heating Power CAN [kW]": -4200,
+        "Requested Heating Power [W]": 500,
+    }
     forced = read_tum(p, heating="can")
     assert forced.aux_power_w == pytest.approx(np.full(201, 5200.0))
     assert read_tum(p, heating="none").aux_power_w == pytest.approx(np.full(201, 200.0))
@@ -288,7 +339,9 @@ def test_overview_plain_csv_found(write_tum, tmp_path):
     (tmp_path / "q" / "Overview.csv").write_text(
         "Trip,Date,Target Cabin Temperature,Ambient Temperature (Start) [°C],Note\n"
         "TripQ06,2020-01-01,20.0,1.0,\n"
-        "TripQ07,2020-01-02,21.5,-3.5,extra payload 80 kg\n", encoding="utf-8")
+        "TripQ07,2020-01-02,21.5,-3.5,extra payload 80 kg\n",
+        encoding="utf-8",
+    )
     trip = read_tum(p)
     assert trip.meta["cabin_set_point_c"] == 21.5
     assert trip.meta["ambient_start_c"] == -3.5
@@ -297,12 +350,19 @@ def test_overview_plain_csv_found(write_tum, tmp_path):
     assert trip.meta["extra_payload_kg"] == 80.0
 
 
-@pytest.mark.parametrize(("note", "kg"), [
-    ("extra payload 80 kg", 80.0), ("Payload: 160kg", 160.0), ("60 KG additional load", 60.0),
-    ("additional weight 120,5 kg", 120.5), ("Sunday -> little traffic", None), (None, None),
-    ("two people, 75 kg and 85 kg", None),  # two masses: not guessed
-    ("0 kg", None),
-])
+@pytest.mark.parametrize(
+    ("note", "kg"),
+    [
+        ("extra payload 80 kg", 80.0),
+        ("Payload: 160kg", 160.0),
+        ("60 KG additional load", 60.0),
+        ("additional weight 120,5 kg", 120.5),
+        ("Sunday -> little traffic", None),
+        (None, None),
+        ("two people, 75 kg and 85 kg", None),  # two masses: not guessed
+        ("0 kg", None),
+    ],
+)
 def test_payload_from_note(note, kg):
     from evsim.io.tum import payload_from_note
 
@@ -314,11 +374,14 @@ def test_validate_adds_the_stated_payload(write_tum, tmp_path):
     from evsim.simulation import RunOptions
     from evsim.studies.validation import Comparison, simulate_trip
 
-    rows = [[round(0.1 * i, 1), min(3.6 * 0.1 * i, 50.0), 500, 400.0, -10.0, 80.0, 0.0, 0.0,
-             20.0, 25.0] for i in range(600)]
+    rows = [
+        [round(0.1 * i, 1), min(3.6 * 0.1 * i, 50.0), 500, 400.0, -10.0, 80.0, 0.0, 0.0, 20.0, 25.0]
+        for i in range(600)
+    ]
     p = write_tum("TripQ08.csv", BASE_HEADER, rows, folder="w")
     (tmp_path / "w" / "Overview.csv").write_text(
-        "Trip,Note\nTripQ08,extra payload 150 kg\n", encoding="utf-8")
+        "Trip,Note\nTripQ08,extra payload 150 kg\n", encoding="utf-8"
+    )
     v = load_vehicle("bmw-i3-2014-bev")
     trip = read_tum(p)
     res = simulate_trip(v, trip, RunOptions())
@@ -336,14 +399,18 @@ def test_gzipped_synthetic_file(write_tum):
 
 # --------------------------------------------------------------------------- bad input
 
-@pytest.mark.parametrize(("change", "field", "needle"), [
-    (lambda r: r[2].__setitem__(0, ""), "Time [s]", "row 4"),
-    (lambda r: r[2].__setitem__(1, "fast"), "Velocity [km/h]", "row 4"),
-    (lambda r: r[3].__setitem__(1, -5.0), "Velocity [km/h]", "row 5"),
-    (lambda r: r[0].__setitem__(0, -0.1), "Time [s]", "negative"),
-    (lambda r: r[3].__setitem__(0, 0.15), "Time [s]", "strictly increase"),
-    (lambda r: r[1].__setitem__(7, "n/a?"), "AirCon Power [kW]", "row 3"),
-])
+
+@pytest.mark.parametrize(
+    ("change", "field", "needle"),
+    [
+        (lambda r: r[2].__setitem__(0, ""), "Time [s]", "row 4"),
+        (lambda r: r[2].__setitem__(1, "fast"), "Velocity [km/h]", "row 4"),
+        (lambda r: r[3].__setitem__(1, -5.0), "Velocity [km/h]", "row 5"),
+        (lambda r: r[0].__setitem__(0, -0.1), "Time [s]", "negative"),
+        (lambda r: r[3].__setitem__(0, 0.15), "Time [s]", "strictly increase"),
+        (lambda r: r[1].__setitem__(7, "n/a?"), "AirCon Power [kW]", "row 3"),
+    ],
+)
 def test_bad_values(write_tum, change, field, needle):
     rows = _rows(n=5)
     change(rows)

@@ -59,12 +59,15 @@ def test_rc_step_one_time_constant():
     assert v1 == pytest.approx(analytic_v1(0.0, 100.0, TAU), rel=REL)
 
 
-@pytest.mark.parametrize(("v1_0", "current", "dt"), [
-    (0.0, 100.0, 1.0), (0.03, -200.0, 5.0), (-0.02, 50.0, 100.0), (0.05, 0.0, 10.0)])
+@pytest.mark.parametrize(
+    ("v1_0", "current", "dt"),
+    [(0.0, 100.0, 1.0), (0.03, -200.0, 5.0), (-0.02, 50.0, 100.0), (0.05, 0.0, 10.0)],
+)
 def test_rc_step_matches_analytic_solution(v1_0, current, dt):
     # rel 1e-12: the same closed form, evaluated in a different order (round off only)
     assert polarisation_voltage_step_v(v1_0, current, R1, C1, dt) == pytest.approx(
-        analytic_v1(v1_0, current, dt), rel=REL, abs=1e-15)
+        analytic_v1(v1_0, current, dt), rel=REL, abs=1e-15
+    )
 
 
 def test_rc_step_satisfies_ode_for_small_step():
@@ -79,8 +82,9 @@ def test_rc_step_satisfies_ode_for_small_step():
 
 def test_rc_step_composes():
     # exact solution: two steps of 5 s equal one of 10 s (no integration error)
-    two = polarisation_voltage_step_v(polarisation_voltage_step_v(0.01, 80.0, R1, C1, 5.0),
-                                      80.0, R1, C1, 5.0)
+    two = polarisation_voltage_step_v(
+        polarisation_voltage_step_v(0.01, 80.0, R1, C1, 5.0), 80.0, R1, C1, 5.0
+    )
     one = polarisation_voltage_step_v(0.01, 80.0, R1, C1, 10.0)
     assert two == pytest.approx(one, rel=REL)  # rel 1e-12: round off only
 
@@ -251,9 +255,11 @@ def test_charge_limited_currents_empty_and_fill_exactly():
     # I*eta/eta); abs 1e-12: round off of a few operations on numbers of order 1
     i_dis, i_chg = charge_limited_currents_a(0.3, 60.0, 0.95, 0.1)
     assert soc_step(0.3, effective_current_a(i_dis, 0.95), 60.0, 0.1) == pytest.approx(
-        0.0, abs=1e-12)
+        0.0, abs=1e-12
+    )
     assert soc_step(0.3, effective_current_a(i_chg, 0.95), 60.0, 0.1) == pytest.approx(
-        1.0, abs=1e-12)
+        1.0, abs=1e-12
+    )
 
 
 def test_charge_limited_currents_at_and_beyond_bounds():

@@ -79,8 +79,9 @@ def test_regen_torque_limit_zero_speed():
 
 def test_regen_torque_limit_power_branch():
     # omega = 800 rad/s: P/omega = 53350/800 = 66.6875 N m < envelope 125000/800 = 156.25 N m
-    assert regen_torque_limit_nm(800.0, P_MAX_REGEN_MOTOR, 156.25) == pytest.approx(66.6875,
-                                                                                     rel=REL)
+    assert regen_torque_limit_nm(800.0, P_MAX_REGEN_MOTOR, 156.25) == pytest.approx(
+        66.6875, rel=REL
+    )
 
 
 def test_regen_torque_limit_envelope_branch():

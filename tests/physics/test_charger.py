@@ -29,7 +29,12 @@ def test_wall_energy():
 def test_preset_table_matches_the_recharge_ratios():
     ch = load_vehicle("bmw-i3-2014-bev").charger
     assert ch is not None
-    for t, dc, ac in ((22, 18564, 21053), (35, 18834, 21538), (4, 18025, 20737),
-                      (-4, 17635, 20527), (-17, 16626, 20128)):
+    for t, dc, ac in (
+        (22, 18564, 21053),
+        (35, 18834, 21538),
+        (4, 18025, 20737),
+        (-4, 17635, 20527),
+        (-17, 16626, 20128),
+    ):
         # 4 decimals in the file: within 5e-5 of the ratio.
         assert ch.efficiency(t) == pytest.approx(dc / ac, abs=5e-5)

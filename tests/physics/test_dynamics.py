@@ -79,7 +79,8 @@ def test_rolling_resistance_eq24():
     # 5 %: cos(atan(0.05)) = 1/1.00124922 -> 163.6308/1.00124922 = 163.4266 N
     # abs 1e-4 N: hand value rounded to 4 decimals
     assert rolling_resistance_n(0.012, MASS, G_ACC, grade_angle_rad(5.0)) == pytest.approx(
-        163.4266, abs=1e-4)
+        163.4266, abs=1e-4
+    )
 
 
 def drag(v, wind):

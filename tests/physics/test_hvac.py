@@ -21,14 +21,40 @@ UA, C_CAB, TAU, QMAX, QCOOL, COP_C, BLOWER = 90.0, 60_000.0, 300.0, 5500.0, 4000
 C_LOOP, UA_CORE, LOOP_MAX, TAU_LOOP = 23_000.0, 100.0, 85.0, 60.0
 
 
-def _trace(ambient_c: float, setpoint_c: float, n: int, dt: float = 1.0, cabin0=None,
-           solar=0.0, occupant=0.0):
+def _trace(
+    ambient_c: float,
+    setpoint_c: float,
+    n: int,
+    dt: float = 1.0,
+    cabin0=None,
+    solar=0.0,
+    occupant=0.0,
+):
     amb = np.full(n, ambient_c)
     p, cab = np.empty(n), np.empty(n)
-    hvac_power_trace_w(amb, np.ones(n), setpoint_c, ambient_c if cabin0 is None else cabin0,
-                       dt, UA,
-                       C_CAB, solar, occupant, TAU, QMAX, 1.0, QCOOL, COP_C, BLOWER, C_LOOP,
-                       UA_CORE, LOOP_MAX, TAU_LOOP, p, cab)
+    hvac_power_trace_w(
+        amb,
+        np.ones(n),
+        setpoint_c,
+        ambient_c if cabin0 is None else cabin0,
+        dt,
+        UA,
+        C_CAB,
+        solar,
+        occupant,
+        TAU,
+        QMAX,
+        1.0,
+        QCOOL,
+        COP_C,
+        BLOWER,
+        C_LOOP,
+        UA_CORE,
+        LOOP_MAX,
+        TAU_LOOP,
+        p,
+        cab,
+    )
     return p, cab
 
 
@@ -37,10 +63,12 @@ def test_heat_loss_and_request_by_hand():
     assert cabin_heat_loss_w(22.0, -10.0, UA) == pytest.approx(2880.0)
     # At the set point the request is the steady loss minus the gains:
     # 90 * 32 - 300 - 100 = 2480 W; 2 K below it adds 60000 * 2 / 300 = 400 W.
-    assert hvac_heat_request_w(22.0, 22.0, -10.0, UA, 300.0, 100.0, C_CAB, TAU) == \
-        pytest.approx(2480.0)
-    assert hvac_heat_request_w(22.0, 20.0, -10.0, UA, 300.0, 100.0, C_CAB, TAU) == \
-        pytest.approx(2880.0)
+    assert hvac_heat_request_w(22.0, 22.0, -10.0, UA, 300.0, 100.0, C_CAB, TAU) == pytest.approx(
+        2480.0
+    )
+    assert hvac_heat_request_w(22.0, 20.0, -10.0, UA, 300.0, 100.0, C_CAB, TAU) == pytest.approx(
+        2880.0
+    )
 
 
 def test_loop_and_core_by_hand():
@@ -54,8 +82,9 @@ def test_loop_and_core_by_hand():
     # Heater: core heat plus C_loop (target - T)/tau = 2000 + 23000 * 20 / 60 = 9667 W,
     # limited to 5500 W.
     assert heater_power_w(2000.0, 10.0, 30.0, C_LOOP, TAU_LOOP, QMAX) == QMAX
-    assert heater_power_w(2000.0, 29.0, 30.0, C_LOOP, TAU_LOOP, QMAX) == \
-        pytest.approx(2000.0 + 23000.0 / 60.0)
+    assert heater_power_w(2000.0, 29.0, 30.0, C_LOOP, TAU_LOOP, QMAX) == pytest.approx(
+        2000.0 + 23000.0 / 60.0
+    )
 
 
 def test_electric_power_by_hand():
@@ -66,8 +95,9 @@ def test_electric_power_by_hand():
 
 def test_cabin_step_by_hand():
     # 1000 W net into 60 kJ/K for 6 s: +0.1 K.
-    assert cabin_temperature_step_c(20.0, 20.0, 1000.0, 0.0, 0.0, UA, C_CAB, 6.0) == \
-        pytest.approx(20.1)
+    assert cabin_temperature_step_c(20.0, 20.0, 1000.0, 0.0, 0.0, UA, C_CAB, 6.0) == pytest.approx(
+        20.1
+    )
 
 
 def test_soaked_cold_car_heats_at_full_power_then_settles():

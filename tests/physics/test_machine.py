@@ -56,8 +56,7 @@ def test_envelope_at_base_speed_is_max_torque():
 )
 def test_envelope_constant_power_above_base_speed(n_rpm, expected):
     # abs 1e-4 N m: hand values rounded to 4 decimals
-    assert torque_envelope_nm(rpm(n_rpm), T_MAX, P_MAX, W_MAX) == pytest.approx(expected,
-                                                                                 abs=1e-4)
+    assert torque_envelope_nm(rpm(n_rpm), T_MAX, P_MAX, W_MAX) == pytest.approx(expected, abs=1e-4)
 
 
 def test_envelope_power_is_125kw_above_base_speed():
@@ -74,8 +73,9 @@ def test_envelope_zero_at_and_above_max_speed(n_rpm):
 
 def test_envelope_uses_speed_magnitude():
     # -8000 rpm gives the same 149.2078 N m as +8000 rpm (abs 1e-4: rounded hand value)
-    assert torque_envelope_nm(-rpm(8000.0), T_MAX, P_MAX, W_MAX) == pytest.approx(149.2078,
-                                                                                   abs=1e-4)
+    assert torque_envelope_nm(-rpm(8000.0), T_MAX, P_MAX, W_MAX) == pytest.approx(
+        149.2078, abs=1e-4
+    )
 
 
 def test_torque_demand_eq11():
@@ -115,8 +115,7 @@ def test_load_dependent_power_subtracts_the_no_load_loss():
     assert load_dependent_electrical_power_w(10_000.0, 0.8, 1500.0) == pytest.approx(11_000.0)
     # Generating 10 kW at eta 0.8: the map gives 8 kW back, a loss of 2 kW; with 1.5 kW
     # of it in the road load, 10 - (2 - 1.5) = 9.5 kW comes back.
-    assert load_dependent_electrical_power_w(-10_000.0, 0.8, 1500.0) == \
-        pytest.approx(-9500.0)
+    assert load_dependent_electrical_power_w(-10_000.0, 0.8, 1500.0) == pytest.approx(-9500.0)
     # A no-load loss larger than the map's loss at the point: never less than lossless.
     assert load_dependent_electrical_power_w(1000.0, 0.9, 5000.0) == pytest.approx(1000.0)
     assert load_dependent_electrical_power_w(-1000.0, 0.9, 5000.0) == pytest.approx(-1000.0)

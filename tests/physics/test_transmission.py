@@ -56,8 +56,7 @@ def test_wheel_power_traction_eq19():
     # 0.97 * 50 000 = 48 500 W (e.g. T = 100*9.7*0.97 = 940.9 N m at 500/9.7 rad/s)
     # rel 1e-12: one product, round off only
     assert wheel_power_traction_w(50_000.0, 0.97) == pytest.approx(48_500.0, rel=1e-12)
-    assert wheel_power_traction_w(50_000.0, 0.97) == pytest.approx(940.9 * 500.0 / 9.7,
-                                                                   rel=1e-12)
+    assert wheel_power_traction_w(50_000.0, 0.97) == pytest.approx(940.9 * 500.0 / 9.7, rel=1e-12)
 
 
 def test_motor_power_regen_eq20():

@@ -28,8 +28,9 @@ EXPECTED1 = (118.44, 130.87, 176.30, 194.81, 159.6)
 EXPECTED2 = (137.52, 151.96, 187.18, 206.83, 176.6)
 
 
-@pytest.mark.parametrize(("cycles", "expected"), [(CASE1, EXPECTED1), (CASE2, EXPECTED2)],
-                         ids=["case1", "case2"])
+@pytest.mark.parametrize(
+    ("cycles", "expected"), [(CASE1, EXPECTED1), (CASE2, EXPECTED2)], ids=["case1", "case2"]
+)
 def test_individual_equations_reproduce_table4(cycles, expected):
     crf = city_running_fe(cycles["ftp"], cycles["us06"], cycles["sc03"])
     hrf = highway_running_fe(cycles["us06"], cycles["hwfet"], cycles["sc03"], cycles["ftp"])
@@ -37,12 +38,14 @@ def test_individual_equations_reproduce_table4(cycles, expected):
     assert city_fc(crf) == pytest.approx(expected[1], abs=TOL2)  # eq 31
     assert 1.0 / hrf == pytest.approx(expected[2], abs=TOL2)  # eq 32
     assert highway_fc(hrf) == pytest.approx(expected[3], abs=TOL2)  # eq 33
-    assert combined_fc(city_fc(crf), highway_fc(hrf)) == pytest.approx(expected[4],
-                                                                        abs=TOL1)  # eq 34
+    assert combined_fc(city_fc(crf), highway_fc(hrf)) == pytest.approx(
+        expected[4], abs=TOL1
+    )  # eq 34
 
 
-@pytest.mark.parametrize(("cycles", "expected"), [(CASE1, EXPECTED1), (CASE2, EXPECTED2)],
-                         ids=["case1", "case2"])
+@pytest.mark.parametrize(
+    ("cycles", "expected"), [(CASE1, EXPECTED1), (CASE2, EXPECTED2)], ids=["case1", "case2"]
+)
 def test_five_cycle_reproduces_table4(cycles, expected):
     r = five_cycle(cycles["ftp"], cycles["us06"], cycles["sc03"], cycles["hwfet"])
     assert r["city_running"] == pytest.approx(expected[0], abs=TOL2)

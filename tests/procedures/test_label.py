@@ -23,11 +23,13 @@ def test_the_epa_figures_hang_together(bev_label):
     e = bev_label["epa"]
     # MPGe from kWh/100 mi (33.705 kWh per gallon), the 0.7 adjustment, 55/45 ranges.
     assert e["combined_mpge"] == pytest.approx(
-        epa.KWH_PER_GALLON_EQUIVALENT / (e["combined_kwh_per_100mi"] / 100.0), rel=1e-12)
+        epa.KWH_PER_GALLON_EQUIVALENT / (e["combined_kwh_per_100mi"] / 100.0), rel=1e-12
+    )
     assert e["city_mpge"] == pytest.approx(0.7 * e["raw_city_mpge"], rel=1e-12)
     assert e["highway_mpge"] == pytest.approx(0.7 * e["raw_highway_mpge"], rel=1e-12)
-    assert e["range_mi"] == pytest.approx(0.55 * e["city_range_mi"] + 0.45 * e["highway_range_mi"],
-                                          rel=1e-12)
+    assert e["range_mi"] == pytest.approx(
+        0.55 * e["city_range_mi"] + 0.45 * e["highway_range_mi"], rel=1e-12
+    )
     # The label range is 0.7 x the distance the full-depletion UDDS drove.
     assert e["city_range_mi"] == pytest.approx(0.7 * e["udds"]["range_km"] / 1.609344, rel=1e-12)
     # City beats highway for an EV: regeneration and lower drag.
@@ -70,7 +72,8 @@ def test_the_paper_5_cycle_sits_beside_the_2_cycle(bev_label):
     f = bev_label["epa_5cycle_paper"]
     assert "eq 30-34" in f["method"] and "2-cycle" in bev_label["epa"]["method"]
     assert f["combined_mpge"] == pytest.approx(
-        epa.mpge(kwh_per_mi(f["combined_wh_per_km"])), rel=1e-12)
+        epa.mpge(kwh_per_mi(f["combined_wh_per_km"])), rel=1e-12
+    )
     assert set(f["cycle_wh_per_km"]) == {"ftp75", "us06", "sc03", "hwfet"}
 
 
@@ -78,9 +81,11 @@ def test_cli_label_json(run_cli):
     proc = run_cli("label", "--vehicle", "bmw-i3-2014-rex", "--json")
     assert proc.returncode == 0, proc.stderr
     out = json.loads(proc.stdout)
-    keys = {"epa": ("city_mpge", "highway_mpge", "combined_mpge", "combined_kwh_per_100mi",
-                    "range_mi"),
-            "wltp": ("combined_wh_per_km", "range_km"), "nedc": ("wh_per_km", "range_km")}
+    keys = {
+        "epa": ("city_mpge", "highway_mpge", "combined_mpge", "combined_kwh_per_100mi", "range_mi"),
+        "wltp": ("combined_wh_per_km", "range_km"),
+        "nedc": ("wh_per_km", "range_km"),
+    }
     for section, names in keys.items():
         for k in names:
             assert isinstance(out[section][k], float) and math.isfinite(out[section][k]), k
@@ -101,8 +106,7 @@ def test_wltp_range_by_the_gtr15_weighting(bev_label):
     w = bev_label["wltp"]
     # PER = UBE / EC_DC with EC_DC the K-weighted mean of the complete cycles.
     assert w["range_km"] == pytest.approx(w["ube_wh"] / w["ec_dc_wh_per_km"], rel=1e-12)
-    assert w["combined_wh_per_km"] == pytest.approx(w["wall_energy_wh"] / w["range_km"],
-                                                    rel=1e-12)
+    assert w["combined_wh_per_km"] == pytest.approx(w["wall_energy_wh"] / w["range_km"], rel=1e-12)
     n = w["complete_cycles"]
     k_rest = (1.0 - w["k1"]) / (n - 1)
     ec = w["k1"] * w["cycle_dc_wh_per_km"][0] + k_rest * sum(w["cycle_dc_wh_per_km"][1:])

@@ -14,31 +14,61 @@ REX_PRESET = "bmw-i3-2014-rex"
 
 # Paper, Table 4 "Simulation results on NEDC and EPA cycles" [Wh/km].
 PAPER_TABLE4 = {
-    "case1": {"nedc": 130.67, "ftp75": 114.58, "sc03": 111.69, "us06": 191.69,
-              "hwfet": 139.99, "city_running": 118.44, "city_fc": 130.87,
-              "highway_running": 176.30, "highway_fc": 194.81, "combined_fc": 159.6},
-    "case2": {"nedc": 142.66, "ftp75": 130.95, "sc03": 147.42, "us06": 201.93,
-              "hwfet": 146.28, "city_running": 137.52, "city_fc": 151.96,
-              "highway_running": 187.18, "highway_fc": 206.83, "combined_fc": 176.6},
+    "case1": {
+        "nedc": 130.67,
+        "ftp75": 114.58,
+        "sc03": 111.69,
+        "us06": 191.69,
+        "hwfet": 139.99,
+        "city_running": 118.44,
+        "city_fc": 130.87,
+        "highway_running": 176.30,
+        "highway_fc": 194.81,
+        "combined_fc": 159.6,
+    },
+    "case2": {
+        "nedc": 142.66,
+        "ftp75": 130.95,
+        "sc03": 147.42,
+        "us06": 201.93,
+        "hwfet": 146.28,
+        "city_running": 137.52,
+        "city_fc": 151.96,
+        "highway_running": 187.18,
+        "highway_fc": 206.83,
+        "combined_fc": 176.6,
+    },
 }
-TABLE4_KEYS = ("nedc", "ftp75", "sc03", "us06", "hwfet", "city_running", "city_fc",
-               "highway_running", "highway_fc", "combined_fc")
+TABLE4_KEYS = (
+    "nedc",
+    "ftp75",
+    "sc03",
+    "us06",
+    "hwfet",
+    "city_running",
+    "city_fc",
+    "highway_running",
+    "highway_fc",
+    "combined_fc",
+)
 
 # Paper, section 3.3 and Table 5: the published figures, 135 Wh/km on the NEDC and
 # 117 mpg-e = 179 Wh/km on the EPA cycles; and the paper's rounded results.
 PUBLISHED_NEDC = 135.0
 PUBLISHED_EPA = 179.0
-PAPER_TABLE5 = {"nedc": {"case1": 131.0, "case2": 143.0, "case1_error_pct": -3.0,
-                         "case2_error_pct": 5.9},
-                "epa": {"case1": 158.0, "case2": 176.0, "case1_error_pct": -15.6,
-                        "case2_error_pct": -2.2}}
+PAPER_TABLE5 = {
+    "nedc": {"case1": 131.0, "case2": 143.0, "case1_error_pct": -3.0, "case2_error_pct": 5.9},
+    "epa": {"case1": 158.0, "case2": 176.0, "case1_error_pct": -15.6, "case2_error_pct": -2.2},
+}
 
 # Paper, Table 2 "Driver controller sensitivity analysis":
 # (P, I, distance km, Wh/km, max speed error + km/h, max speed error - km/h).
-PAPER_TABLE2 = [(10.0, 1.0, 11.02, 129.44, 7.15, -8.35),
-                (60.0, 1.0, 11.02, 126.97, 1.36, -1.57),
-                (60.0, 2.0, 11.02, 127.64, 1.42, -1.52),
-                (100.0, 1.0, 11.02, 127.12, 0.86, -0.95)]
+PAPER_TABLE2 = [
+    (10.0, 1.0, 11.02, 129.44, 7.15, -8.35),
+    (60.0, 1.0, 11.02, 126.97, 1.36, -1.57),
+    (60.0, 2.0, 11.02, 127.64, 1.42, -1.52),
+    (100.0, 1.0, 11.02, 127.12, 0.86, -0.95),
+]
 
 # The reproduction target: +-5 % of the paper's Table 4. The paper's model rests on
 # efficiency maps and a battery table read off its figures, which evsim rebuilds from
@@ -76,8 +106,14 @@ def test_paper_json_keys(paper_json):
     assert set(paper_json["table5"]) == {"nedc", "epa"}
     assert isinstance(paper_json["table2"], list) and len(paper_json["table2"]) == 4
     for row in paper_json["table2"]:
-        assert set(row) >= {"p", "i", "distance_km", "wh_per_km", "max_speed_error_pos_kmh",
-                            "max_speed_error_neg_kmh"}
+        assert set(row) >= {
+            "p",
+            "i",
+            "distance_km",
+            "wh_per_km",
+            "max_speed_error_pos_kmh",
+            "max_speed_error_neg_kmh",
+        }
 
 
 # --------------------------------------------------------------------------- Table 4
@@ -91,15 +127,21 @@ def test_table4_within_5_percent_of_the_paper(paper_json, case, key):
 
 def _five_cycle(ftp: float, us06: float, sc03: float, hwfet: float) -> dict[str, float]:
     """Paper eq 30-34, transcribed from the paper (section 3.2)."""
-    city_running_fe = (0.82 * (0.89 / ftp + 0.11 / us06) + 0.18 / ftp
-                       + 0.133 * 1.083 * (1 / sc03 - 1 / ftp))           # eq 30
-    city_fc = 1 / 0.905 * (1 / city_running_fe)                          # eq 31
-    highway_running_fe = (1.007 * (0.79 / us06 + 0.21 / hwfet)
-                          + 0.133 * 0.377 * (1 / sc03 - 1 / ftp))        # eq 32
-    highway_fc = 1 / 0.905 * (1 / highway_running_fe)                    # eq 33
-    return {"city_running": 1 / city_running_fe, "city_fc": city_fc,
-            "highway_running": 1 / highway_running_fe, "highway_fc": highway_fc,
-            "combined_fc": 0.55 * city_fc + 0.45 * highway_fc}           # eq 34
+    city_running_fe = (
+        0.82 * (0.89 / ftp + 0.11 / us06) + 0.18 / ftp + 0.133 * 1.083 * (1 / sc03 - 1 / ftp)
+    )  # eq 30
+    city_fc = 1 / 0.905 * (1 / city_running_fe)  # eq 31
+    highway_running_fe = 1.007 * (0.79 / us06 + 0.21 / hwfet) + 0.133 * 0.377 * (
+        1 / sc03 - 1 / ftp
+    )  # eq 32
+    highway_fc = 1 / 0.905 * (1 / highway_running_fe)  # eq 33
+    return {
+        "city_running": 1 / city_running_fe,
+        "city_fc": city_fc,
+        "highway_running": 1 / highway_running_fe,
+        "highway_fc": highway_fc,
+        "combined_fc": 0.55 * city_fc + 0.45 * highway_fc,
+    }  # eq 34
 
 
 @pytest.mark.parametrize("case", ["case1", "case2"])
@@ -126,8 +168,10 @@ def test_table4_auxiliaries_raise_every_figure(paper_json):
         assert paper_json["table4"]["case2"][key] > paper_json["table4"]["case1"][key], key
     # SC03 adds the 500 W air conditioner (Table 3): the largest step of the five cycles,
     # as in the paper (111.69 -> 147.42).
-    steps = {k: paper_json["table4"]["case2"][k] - paper_json["table4"]["case1"][k]
-             for k in ("nedc", "ftp75", "sc03", "us06", "hwfet")}
+    steps = {
+        k: paper_json["table4"]["case2"][k] - paper_json["table4"]["case1"][k]
+        for k in ("nedc", "ftp75", "sc03", "us06", "hwfet")
+    }
     assert max(steps, key=steps.get) == "sc03"
 
 
@@ -138,14 +182,17 @@ def test_table5_is_measured_against_135_and_179(paper_json):
     t4, t5 = paper_json["table4"], paper_json["table5"]
     assert t5["nedc"]["measured_wh_per_km"] == PUBLISHED_NEDC
     assert t5["epa"]["measured_wh_per_km"] == PUBLISHED_EPA
-    for test, key, published in (("nedc", "nedc", PUBLISHED_NEDC),
-                                 ("epa", "combined_fc", PUBLISHED_EPA)):
+    for test, key, published in (
+        ("nedc", "nedc", PUBLISHED_NEDC),
+        ("epa", "combined_fc", PUBLISHED_EPA),
+    ):
         for case in ("case1", "case2"):
             sim = t4[case][key]
             assert t5[test][case] == sim
             # error = 100 * (sim / published - 1)
             assert t5[test][f"{case}_error_pct"] == pytest.approx(
-                100.0 * (sim / published - 1.0), rel=1e-12)
+                100.0 * (sim / published - 1.0), rel=1e-12
+            )
 
 
 def test_table5_error_formula_on_the_papers_numbers():
@@ -179,8 +226,7 @@ def _max_err(row: dict) -> float:
 
 
 def test_table2_gains(paper_json):
-    assert [(r["p"], r["i"]) for r in paper_json["table2"]] == [(p, i) for p, i, *_ in
-                                                                PAPER_TABLE2]
+    assert [(r["p"], r["i"]) for r in paper_json["table2"]] == [(p, i) for p, i, *_ in PAPER_TABLE2]
 
 
 def test_table2_energy_varies_little_with_the_gains(paper_json):
@@ -219,10 +265,18 @@ def test_table2_drives_the_nedc_test(paper_json):
 
 # --------------------------------------------------------------------------- text report
 
-LABELS = {"nedc": "NEDC", "ftp75": "FTP-75", "sc03": "SC03", "us06": "US06", "hwfet": "HWFET",
-          "city_running": "EPA 1/City running FE", "city_fc": "EPA City FC",
-          "highway_running": "EPA 1/Highway running FE", "highway_fc": "EPA Highway FC",
-          "combined_fc": "EPA Combined FC"}
+LABELS = {
+    "nedc": "NEDC",
+    "ftp75": "FTP-75",
+    "sc03": "SC03",
+    "us06": "US06",
+    "hwfet": "HWFET",
+    "city_running": "EPA 1/City running FE",
+    "city_fc": "EPA City FC",
+    "highway_running": "EPA 1/Highway running FE",
+    "highway_fc": "EPA Highway FC",
+    "combined_fc": "EPA Combined FC",
+}
 
 
 def test_text_report_prints_the_papers_values_beside_ours(paper_text, paper_json):

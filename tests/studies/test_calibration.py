@@ -43,8 +43,9 @@ def _synthetic(path: Path, cycle: str, t_end: float, overrides: dict) -> Path:
     time_s, speed_mps, battery_power_w as a generic CSV."""
     c = evsim.load_cycle(cycle)
     keep = c.time_s <= t_end
-    seg = evsim.Cycle(name=path.stem, time_s=np.array(c.time_s[keep]),
-                      speed_mps=np.array(c.speed_mps[keep]))  # on the road, like the file
+    seg = evsim.Cycle(
+        name=path.stem, time_s=np.array(c.time_s[keep]), speed_mps=np.array(c.speed_mps[keep])
+    )  # on the road, like the file
     res = evsim.simulate(evsim.load_vehicle(BEV, overrides), seg, dt_s=DT_S)
     cols = (res.time_s, res.channel("speed_ref_mps"), res.channel("battery_power_w"))
     lines = ["time_s,speed_mps,battery_power_w"]
@@ -62,17 +63,20 @@ def data(tmp_path_factory) -> dict[str, Path]:
     d = tmp_path_factory.mktemp("synthetic")
     two = {"auxiliaries.base_load_w": 600.0, **_rolling(1.3)}
     return {
-        "udds700": _synthetic(d / "udds700.csv", "udds", T_FIT_S,
-                              {"auxiliaries.base_load_w": 700.0}),
-        "hwfet700": _synthetic(d / "hwfet700.csv", "hwfet", T_FIT_S,
-                               {"auxiliaries.base_load_w": 700.0}),
+        "udds700": _synthetic(
+            d / "udds700.csv", "udds", T_FIT_S, {"auxiliaries.base_load_w": 700.0}
+        ),
+        "hwfet700": _synthetic(
+            d / "hwfet700.csv", "hwfet", T_FIT_S, {"auxiliaries.base_load_w": 700.0}
+        ),
         # Two parameters need two different drives: urban (base load ~ time) and highway
         # (rolling ~ distance) separate them.
         "udds_two": _synthetic(d / "udds_two.csv", "udds", T_FIT_S, two),
         "hwfet_two": _synthetic(d / "hwfet_two.csv", "hwfet", T_FIT_S, two),
         # Beyond the fit's upper bound of the base load (3 kW).
-        "udds3500": _synthetic(d / "udds3500.csv", "udds", 300.0,
-                               {"auxiliaries.base_load_w": 3500.0}),
+        "udds3500": _synthetic(
+            d / "udds3500.csv", "udds", 300.0, {"auxiliaries.base_load_w": 3500.0}
+        ),
     }
 
 
@@ -90,8 +94,16 @@ def test_the_preset_is_what_the_synthetic_truth_departs_from():
 @pytest.fixture(scope="module")
 def one(tmp_path_factory, run_cli, data):
     cwd = tmp_path_factory.mktemp("one")
-    proc = run_cli("calibrate", data["udds700"], "--params", "base_load_w",
-                   "--holdout", data["hwfet700"], "--json", cwd=cwd)
+    proc = run_cli(
+        "calibrate",
+        data["udds700"],
+        "--params",
+        "base_load_w",
+        "--holdout",
+        data["hwfet700"],
+        "--json",
+        cwd=cwd,
+    )
     return _json(proc), cwd
 
 
@@ -143,8 +155,11 @@ def test_calibrate_writes_the_default_file_in_the_cwd(one, data):
 
 def test_calibrated_file_reproduces_the_measurements(one, run_cli, data):
     _, cwd = one
-    out = _json(run_cli("validate", data["udds700"], data["hwfet700"], "--vehicle",
-                        cwd / DEFAULT_OUT, "--json"))
+    out = _json(
+        run_cli(
+            "validate", data["udds700"], data["hwfet700"], "--vehicle", cwd / DEFAULT_OUT, "--json"
+        )
+    )
     for r in out["files"]:
         # See test_calibrate_report_before_and_after: < 0.1 % after the fit.
         assert abs(r["error_pct"]) < 0.1, r
@@ -157,8 +172,17 @@ def test_calibrated_file_reproduces_the_measurements(one, run_cli, data):
 def two(tmp_path_factory, run_cli, data):
     cwd = tmp_path_factory.mktemp("two")
     (cwd / "sub").mkdir()
-    proc = run_cli("calibrate", data["udds_two"], data["hwfet_two"], "--params",
-                   "base_load_w,rolling_scale", "--out", "sub/two.yaml", "--json", cwd=cwd)
+    proc = run_cli(
+        "calibrate",
+        data["udds_two"],
+        data["hwfet_two"],
+        "--params",
+        "base_load_w,rolling_scale",
+        "--out",
+        "sub/two.yaml",
+        "--json",
+        cwd=cwd,
+    )
     return _json(proc), cwd
 
 
@@ -197,8 +221,17 @@ def test_calibrate_two_parameters_file(two):
 
 
 def test_calibrate_stops_at_the_bound(run_cli, tmp_path, data):
-    rep = _json(run_cli("calibrate", data["udds3500"], "--params", "base_load_w",
-                        "--out", tmp_path / "b.yaml", "--json"))
+    rep = _json(
+        run_cli(
+            "calibrate",
+            data["udds3500"],
+            "--params",
+            "base_load_w",
+            "--out",
+            tmp_path / "b.yaml",
+            "--json",
+        )
+    )
     p = rep["parameters"]["base_load_w"]
     _, hi = p["bounds"]
     assert hi < 3500.0  # the premise: the truth lies beyond the upper bound
@@ -228,10 +261,13 @@ def _no_output(cwd: Path, *keep: str) -> None:
     assert sorted(p.name for p in cwd.iterdir()) == sorted(keep)
 
 
-@pytest.mark.parametrize(("params", "named"), [
-    ("base_load_w,drag_fudge", "drag_fudge"),    # an unknown parameter
-    ("base_load_w,base_load_w", "base_load_w"),  # a parameter named twice
-])
+@pytest.mark.parametrize(
+    ("params", "named"),
+    [
+        ("base_load_w,drag_fudge", "drag_fudge"),  # an unknown parameter
+        ("base_load_w,base_load_w", "base_load_w"),  # a parameter named twice
+    ],
+)
 def test_calibrate_bad_params(run_cli, one_line_error, tmp_path, data, params, named):
     proc = run_cli("calibrate", data["udds700"], "--params", params, cwd=tmp_path)
     assert proc.returncode == 1
@@ -241,8 +277,9 @@ def test_calibrate_bad_params(run_cli, one_line_error, tmp_path, data, params, n
 
 def test_calibrate_out_folder_missing(run_cli, one_line_error, tmp_path, data):
     out = tmp_path / "missing" / "cal.yaml"
-    proc = run_cli("calibrate", data["udds700"], "--params", "base_load_w", "--out", out,
-                   cwd=tmp_path)
+    proc = run_cli(
+        "calibrate", data["udds700"], "--params", "base_load_w", "--out", out, cwd=tmp_path
+    )
     assert proc.returncode == 1
     one_line_error(proc.stderr, str(out), "--out")
     _no_output(tmp_path)
@@ -250,8 +287,9 @@ def test_calibrate_out_folder_missing(run_cli, one_line_error, tmp_path, data):
 
 def test_calibrate_out_is_a_folder(run_cli, one_line_error, tmp_path, data):
     (tmp_path / "cal.yaml").mkdir()
-    proc = run_cli("calibrate", data["udds700"], "--params", "base_load_w",
-                   "--out", "cal.yaml", cwd=tmp_path)
+    proc = run_cli(
+        "calibrate", data["udds700"], "--params", "base_load_w", "--out", "cal.yaml", cwd=tmp_path
+    )
     assert proc.returncode == 1
     one_line_error(proc.stderr, "cal.yaml", "--out")
     _no_output(tmp_path, "cal.yaml")
@@ -261,8 +299,9 @@ def test_calibrate_out_is_a_folder(run_cli, one_line_error, tmp_path, data):
 def test_calibrate_holdout_without_battery_power(run_cli, one_line_error, tmp_path, data):
     bad = tmp_path / "speed_only.csv"
     bad.write_text("time_s,speed_kmh\n0,0\n10,20\n20,0\n", encoding="utf-8")
-    proc = run_cli("calibrate", data["udds700"], "--params", "base_load_w",
-                   "--holdout", bad, cwd=tmp_path)
+    proc = run_cli(
+        "calibrate", data["udds700"], "--params", "base_load_w", "--holdout", bad, cwd=tmp_path
+    )
     assert proc.returncode == 1
     one_line_error(proc.stderr, "speed_only.csv", "battery_power_w")
     _no_output(tmp_path, "speed_only.csv")

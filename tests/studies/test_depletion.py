@@ -42,8 +42,14 @@ def test_repeat_shares_the_seam_of_a_cycle_that_ends_where_it_starts():
 
 def test_repeat_ramps_between_passes_that_do_not_join():
     t = np.array([0.0, 10.0, 20.0])
-    c = Cycle("trip", t, np.array([0.0, 10.0, 5.0]), grade_pct=np.array([1.0, 2.0, 3.0]),
-              aux_power_w=np.array([100.0, 200.0, 300.0]), ambient_c=np.array([5.0, 6.0, 7.0]))
+    c = Cycle(
+        "trip",
+        t,
+        np.array([0.0, 10.0, 5.0]),
+        grade_pct=np.array([1.0, 2.0, 3.0]),
+        aux_power_w=np.array([100.0, 200.0, 300.0]),
+        ambient_c=np.array([5.0, 6.0, 7.0]),
+    )
     r = c.repeat(2)
     # Ends at 5 m/s, starts at 0: the second pass begins 1 s after the first ends.
     np.testing.assert_allclose(r.time_s, [0, 10, 20, 21, 31, 41])
@@ -144,17 +150,23 @@ CYCLES = ("nedc", "udds", "hwfet", "us06", "wltc_class3b")
 
 
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(cycle=st.sampled_from(CYCLES), aux_w=st.floats(0.0, 3000.0),
-       soc0=st.floats(0.3, 1.0), ambient=st.floats(-20.0, 40.0))
+@given(
+    cycle=st.sampled_from(CYCLES),
+    aux_w=st.floats(0.0, 3000.0),
+    soc0=st.floats(0.3, 1.0),
+    ambient=st.floats(-20.0, 40.0),
+)
 def test_energy_used_plus_remaining_is_the_usable_energy(cycle, aux_w, soc0, ambient):
     """Invariant: chemical energy drawn + energy left above the minimum = energy stored
     between the start SoC and the minimum, to 0.5 %."""
-    r = range_to_depletion(REX, cycle, dt_s=DT, soc_start=soc0, aux_power_w=aux_w,
-                           ambient_c=ambient)
+    r = range_to_depletion(
+        REX, cycle, dt_s=DT, soc_start=soc0, aux_power_w=aux_w, ambient_c=ambient
+    )
     s = r.summary
     assert abs(s["energy_closure_pct"]) < 0.5
     assert s["used_energy_wh"] + s["remaining_energy_wh"] == pytest.approx(
-        s["usable_energy_wh"], rel=5e-3)
+        s["usable_energy_wh"], rel=5e-3
+    )
 
 
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])

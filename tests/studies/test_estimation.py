@@ -37,11 +37,26 @@ from evsim.studies.estimation import (
 from evsim.vehicle import load_vehicle
 
 BEV = "bmw-i3-2014-bev"
-TRIP_A04 = Path(__file__).resolve().parents[2] / "data" / "measured" / "tum_bmw_i3_trips" \
+TRIP_A04 = (
+    Path(__file__).resolve().parents[2]
+    / "data"
+    / "measured"
+    / "tum_bmw_i3_trips"
     / "TripA04.csv.gz"
+)
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
-BIN_LABELS = ["0-10", "10-20", "20-30", "30-40", "40-50", "50-60", "60-70", "70-80",
-              "80-90", "90-100"]
+BIN_LABELS = [
+    "0-10",
+    "10-20",
+    "20-30",
+    "30-40",
+    "40-50",
+    "50-60",
+    "60-70",
+    "70-80",
+    "80-90",
+    "90-100",
+]
 #: Plain float arithmetic on a handful of values: exact to round-off.
 REL = 1e-12
 
@@ -52,11 +67,26 @@ ROUTE_KM = np.array([0.0, 1.0, 2.0, 3.0, 4.0])
 ROUTE_WH = np.array([0.0, 100.0, 300.0, 600.0, 1000.0])
 
 
-def _history(driven_km, used_wh, remaining_km, nominal=150.0, window_km=2.0, min_km=0.5,
-             route_km=ROUTE_KM, route_wh=ROUTE_WH):
-    return history_estimate_wh(route_km, route_wh, np.atleast_1d(driven_km),
-                               np.atleast_1d(used_wh), np.atleast_1d(remaining_km), nominal,
-                               window_km=window_km, min_km=min_km)
+def _history(
+    driven_km,
+    used_wh,
+    remaining_km,
+    nominal=150.0,
+    window_km=2.0,
+    min_km=0.5,
+    route_km=ROUTE_KM,
+    route_wh=ROUTE_WH,
+):
+    return history_estimate_wh(
+        route_km,
+        route_wh,
+        np.atleast_1d(driven_km),
+        np.atleast_1d(used_wh),
+        np.atleast_1d(remaining_km),
+        nominal,
+        window_km=window_km,
+        min_km=min_km,
+    )
 
 
 def test_history_uses_the_last_window():
@@ -97,7 +127,8 @@ def test_history_is_proportional_to_the_remaining_distance(driven, remaining, fa
     used = float(np.interp(driven, ROUTE_KM, ROUTE_WH))
     one = _history(driven, used, remaining)[0]
     assert _history(driven, used, remaining * factor)[0] == pytest.approx(
-        one * factor, rel=1e-9, abs=1e-9)
+        one * factor, rel=1e-9, abs=1e-9
+    )
 
 
 # ------------------------------------------------------------------------ correction factor
@@ -117,8 +148,7 @@ def test_correction_factor_is_clipped():
 
 def test_correction_factor_is_one_for_a_non_positive_denominator():
     # -300 + 200 = -100 <= 0 and 0 + 0 = 0: no correction.
-    k = correction_factor(np.array([500.0, 50.0]), np.array([-300.0, 0.0]),
-                          np.array([200.0, 0.0]))
+    k = correction_factor(np.array([500.0, 50.0]), np.array([-300.0, 0.0]), np.array([200.0, 0.0]))
     assert list(k) == [1.0, 1.0]
 
 
@@ -142,8 +172,7 @@ def test_correction_factor_stays_within_its_bounds(measured, modelled, prior):
 def test_trailing_mean_hand_worked():
     # Spans of 2: [1] -> 1, [2, 3] -> 2.5, [4, 5] -> 4.5.
     v = np.array([1.0, 2.0, 3.0, 4.0, 5.0])
-    assert trailing_mean(v, np.array([0, 2, 4]), 2) == pytest.approx([1.0, 2.5, 4.5],
-                                                                   rel=REL)
+    assert trailing_mean(v, np.array([0, 2, 4]), 2) == pytest.approx([1.0, 2.5, 4.5], rel=REL)
 
 
 def test_moment_steps_on_the_time_grid():
@@ -168,16 +197,22 @@ def _urban_block_kmh() -> np.ndarray:
     """150 s: 0 -> 50 km/h in 15 s, 75 s at 50, down to 0 in 15 s, 45 s standing.
     Distance: 50/3.6 m/s * (75 + 15) s = 1250 m."""
     t = np.arange(0.0, 150.0, DT_S)
-    return np.clip(np.minimum.reduce([t / 15.0 * 50.0, np.full(t.size, 50.0),
-                                      (105.0 - t) / 15.0 * 50.0]), 0.0, None)
+    return np.clip(
+        np.minimum.reduce([t / 15.0 * 50.0, np.full(t.size, 50.0), (105.0 - t) / 15.0 * 50.0]),
+        0.0,
+        None,
+    )
 
 
 def _motorway_kmh() -> np.ndarray:
     """600 s: 0 -> 120 km/h in 30 s, 540 s at 120, down in 30 s.
     Distance: 120/3.6 m/s * (540 + 30) s = 19 000 m."""
     t = np.arange(0.0, 600.0, DT_S)
-    return np.clip(np.minimum.reduce([t / 30.0 * 120.0, np.full(t.size, 120.0),
-                                      (600.0 - t) / 30.0 * 120.0]), 0.0, None)
+    return np.clip(
+        np.minimum.reduce([t / 30.0 * 120.0, np.full(t.size, 120.0), (600.0 - t) / 30.0 * 120.0]),
+        0.0,
+        None,
+    )
 
 
 @pytest.fixture(scope="module")
@@ -188,16 +223,22 @@ def synthetic_csv(tmp_path_factory) -> Path:
     t = np.arange(kmh.size) * DT_S
     res = simulate(BEV, Cycle("urban_motorway", t, kmh / 3.6), dt_s=DT_S, soc_start=0.9)
     path = tmp_path_factory.mktemp("estimate") / "urban_motorway.csv"
-    pd.DataFrame({"time_s": t, "speed_kmh": kmh,
-                  "battery_power_w": res.channel("battery_power_w"),
-                  "soc": res.channel("soc")}).to_csv(path, index=False)
+    pd.DataFrame(
+        {
+            "time_s": t,
+            "speed_kmh": kmh,
+            "battery_power_w": res.channel("battery_power_w"),
+            "soc": res.channel("soc"),
+        }
+    ).to_csv(path, index=False)
     return path
 
 
 @pytest.fixture(scope="module")
 def synthetic(synthetic_csv) -> OnlineEstimate:
-    return replay(load_vehicle(BEV), read_trip(synthetic_csv), RunOptions(dt_s=DT_S),
-                  every_s=EVERY_S)
+    return replay(
+        load_vehicle(BEV), read_trip(synthetic_csv), RunOptions(dt_s=DT_S), every_s=EVERY_S
+    )
 
 
 def test_synthetic_model_estimate_is_nearly_exact(synthetic):
@@ -247,8 +288,14 @@ def test_synthetic_scoring_bookkeeping(synthetic):
     assert np.all(np.isnan(errors["model"][~synthetic.scored]))
     df = synthetic.to_pandas()
     assert len(df) == 150 and df.index.name == "time_s"
-    assert {"true_remaining_wh", "history_wh", "model_wh", "corrected_wh",
-            "model_error_pct", "scored"} <= set(df.columns)
+    assert {
+        "true_remaining_wh",
+        "history_wh",
+        "model_wh",
+        "corrected_wh",
+        "model_error_pct",
+        "scored",
+    } <= set(df.columns)
     table = synthetic.format()
     assert "90-100 *" in table and "headline" in table
 
@@ -266,8 +313,7 @@ def test_replay_needs_battery_power(tmp_path):
 @pytest.fixture(scope="module")
 def a04_run(run_cli, tmp_path_factory):
     d = tmp_path_factory.mktemp("estimate_cli")
-    proc = run_cli("estimate", TRIP_A04, "--every", "60", "--json", "--plot", "a04.png",
-                   cwd=d)
+    proc = run_cli("estimate", TRIP_A04, "--every", "60", "--json", "--plot", "a04.png", cwd=d)
     return proc, d
 
 
@@ -276,8 +322,16 @@ def test_cli_estimate_json(a04_run):
     assert proc.returncode == 0, proc.stderr
     assert "Traceback" not in proc.stderr
     out = json.loads(proc.stdout)
-    for key in ("vehicle", "file", "distance_km", "measured_battery_energy_wh", "every_s",
-                "moments_scored", "estimators", "choices"):
+    for key in (
+        "vehicle",
+        "file",
+        "distance_km",
+        "measured_battery_energy_wh",
+        "every_s",
+        "moments_scored",
+        "estimators",
+        "choices",
+    ):
         assert key in out, key
     assert out["vehicle"] == BEV and out["every_s"] == 60.0
     # SOURCES.md / docs/measured.md: TripA04 is 10.73 km and 1899.9 Wh.
@@ -298,8 +352,7 @@ def test_cli_estimate_plot(a04_run):
     assert not list(d.glob(".*.part"))
 
 
-def test_cli_estimate_without_battery_power_writes_nothing(run_cli, one_line_error,
-                                                          tmp_path):
+def test_cli_estimate_without_battery_power_writes_nothing(run_cli, one_line_error, tmp_path):
     p = tmp_path / "speed_only.csv"
     p.write_text("time_s,speed_kmh\n0,0\n10,50\n20,0\n", encoding="utf-8")
     proc = run_cli("estimate", p, "--plot", "out.png", cwd=tmp_path)
@@ -315,9 +368,10 @@ def test_cli_estimate_text(capsys, synthetic_csv):
     assert "history" in out and "corrected" in out and "from 10 %" in out
 
 
-@pytest.mark.parametrize(("every", "needle"), [("abc", "not a number"),
-                                               ("0.1", "spacing of the moments"),
-                                               ("1e6", "spacing of the moments")])
+@pytest.mark.parametrize(
+    ("every", "needle"),
+    [("abc", "not a number"), ("0.1", "spacing of the moments"), ("1e6", "spacing of the moments")],
+)
 def test_cli_estimate_bad_every(capsys, synthetic_csv, every, needle):
     assert cli.main(["estimate", str(synthetic_csv), "--dt", "0.4", "--every", every]) == 1
     err = capsys.readouterr().err
@@ -329,8 +383,11 @@ def test_cli_estimate_trip_too_short(capsys, tmp_path):
     # 5 s, driving only in the first 2 s, every 4 s: moments at 0 s (0 % of the distance)
     # and 4 s (100 %), none between 10 and 90 %.
     p = tmp_path / "short.csv"
-    p.write_text("time_s,speed_kmh,battery_power_w\n0,50,10000\n1,50,10000\n2,0,300\n"
-                 "3,0,300\n4,0,300\n5,0,300\n", encoding="utf-8")
+    p.write_text(
+        "time_s,speed_kmh,battery_power_w\n0,50,10000\n1,50,10000\n2,0,300\n"
+        "3,0,300\n4,0,300\n5,0,300\n",
+        encoding="utf-8",
+    )
     assert cli.main(["estimate", str(p), "--every", "4"]) == 1
     err = capsys.readouterr().err
     assert "too short to score" in err and len(err.strip().splitlines()) == 1

@@ -51,13 +51,16 @@ def test_scaling_the_spread():
     assert (u.low, u.high) == (1.5, 2.5)
 
 
-@pytest.mark.parametrize("bad", [
-    {"distribution": "normal", "mean": 0.0},
-    {"distribution": "uniform", "low": 2.0, "high": 1.0},
-    {"distribution": "normal", "mean": 0.0, "sd": -1.0},
-    {"distribution": "beta", "a": 1.0},
-    {"distribution": "fixed", "value": 1.0, "min": 2.0, "max": 1.0},
-])
+@pytest.mark.parametrize(
+    "bad",
+    [
+        {"distribution": "normal", "mean": 0.0},
+        {"distribution": "uniform", "low": 2.0, "high": 1.0},
+        {"distribution": "normal", "mean": 0.0, "sd": -1.0},
+        {"distribution": "beta", "a": 1.0},
+        {"distribution": "fixed", "value": 1.0, "min": 2.0, "max": 1.0},
+    ],
+)
 def test_bad_distributions_are_refused(bad):
     with pytest.raises(ValueError):
         Distribution(**bad)
@@ -77,12 +80,15 @@ def test_a_file_replaces_the_entries_it_names(tmp_path):
     assert spec.ambient_c == load_uncertainty().ambient_c
 
 
-@pytest.mark.parametrize("text, needle", [
-    ("wind: {distribution: fixed, value: 1}\n", "wind"),
-    ("aux_power_w: {distribution: normal, mean: 0}\n", "aux_power_w"),
-    ("- just a list\n", "mapping"),
-    ("aux_power_w: [unclosed\n", "YAML"),
-])
+@pytest.mark.parametrize(
+    "text, needle",
+    [
+        ("wind: {distribution: fixed, value: 1}\n", "wind"),
+        ("aux_power_w: {distribution: normal, mean: 0}\n", "aux_power_w"),
+        ("- just a list\n", "mapping"),
+        ("aux_power_w: [unclosed\n", "YAML"),
+    ],
+)
 def test_bad_uncertainty_files_name_the_problem(tmp_path, text, needle):
     p = tmp_path / "u.yaml"
     p.write_text(text, encoding="utf-8")
@@ -97,8 +103,7 @@ def test_bad_uncertainty_files_name_the_problem(tmp_path, text, needle):
 def test_style_identity_and_speed_scale():
     c = load_cycle("udds")
     np.testing.assert_array_equal(style_speed_mps(c.time_s, c.speed_mps, 1.0, 1.0), c.speed_mps)
-    np.testing.assert_allclose(style_speed_mps(c.time_s, c.speed_mps, 1.1, 1.0),
-                               1.1 * c.speed_mps)
+    np.testing.assert_allclose(style_speed_mps(c.time_s, c.speed_mps, 1.1, 1.0), 1.1 * c.speed_mps)
 
 
 def test_aggressive_driving_accelerates_harder_and_keeps_the_stops():
@@ -144,8 +149,7 @@ def test_no_spread_gives_the_point_every_time():
 
 
 def test_the_band_widens_with_the_spreads(band):
-    wide = range_uncertainty(REX, "nedc", samples=60, seed=7,
-                             spec=load_uncertainty().scaled(2.0))
+    wide = range_uncertainty(REX, "nedc", samples=60, seed=7, spec=load_uncertainty().scaled(2.0))
     w1 = band.percentile(90) - band.percentile(10)
     w2 = wide.percentile(90) - wide.percentile(10)
     assert w2 > 1.3 * w1
@@ -161,8 +165,13 @@ def test_a_seed_reproduces_the_band(band):
 def test_sensitivity_finds_the_only_varied_input():
     # Only the payload varies: it alone correlates, and negatively (more mass, less range).
     spec = load_uncertainty().scaled(0.0)
-    spec = spec.model_copy(update={"payload_kg": spec.payload_kg.model_copy(
-        update={"distribution": "uniform", "low": 0.0, "high": 300.0})})
+    spec = spec.model_copy(
+        update={
+            "payload_kg": spec.payload_kg.model_copy(
+                update={"distribution": "uniform", "low": 0.0, "high": 300.0}
+            )
+        }
+    )
     d = range_uncertainty(REX, "nedc", samples=8, seed=5, spec=spec)
     sens = d.sensitivity()
     assert sens["payload_kg"] < -0.9
@@ -172,8 +181,13 @@ def test_sensitivity_finds_the_only_varied_input():
 def test_more_aux_spread_alone_lowers_the_median():
     # Aux draws are clipped at zero total load: a wider spread only adds load on average.
     spec = load_uncertainty().scaled(0.0)
-    more = spec.model_copy(update={"aux_power_w": spec.aux_power_w.model_copy(
-        update={"distribution": "uniform", "low": 500.0, "high": 1500.0})})
+    more = spec.model_copy(
+        update={
+            "aux_power_w": spec.aux_power_w.model_copy(
+                update={"distribution": "uniform", "low": 500.0, "high": 1500.0}
+            )
+        }
+    )
     d = range_uncertainty(REX, "nedc", samples=6, seed=3, spec=more)
     assert np.all(d.range_km < d.point_km)
 
@@ -182,8 +196,23 @@ def test_more_aux_spread_alone_lowers_the_median():
 
 
 def test_cli_range_json_and_samples_csv(run_cli, tmp_path):
-    proc = run_cli("range", "--vehicle", REX, "--cycle", "nedc", "--samples", "20", "--seed",
-                   "1", "--json", "--samples-csv", "s.csv", "--plot", "band.png", cwd=tmp_path)
+    proc = run_cli(
+        "range",
+        "--vehicle",
+        REX,
+        "--cycle",
+        "nedc",
+        "--samples",
+        "20",
+        "--seed",
+        "1",
+        "--json",
+        "--samples-csv",
+        "s.csv",
+        "--plot",
+        "band.png",
+        cwd=tmp_path,
+    )
     assert proc.returncode == 0, proc.stderr
     out = json.loads(proc.stdout)
     r = out["range_km"]
@@ -210,14 +239,27 @@ def test_cli_range_text(run_cli):
 def test_cli_range_bad_inputs(run_cli, tmp_path, one_line_error):
     bad = tmp_path / "u.yaml"
     bad.write_text("payload_kg: {distribution: normal, sd: 3}\n", encoding="utf-8")
-    proc = run_cli("range", "--cycle", "nedc", "--samples", "5", "--uncertainty", str(bad),
-                   "--samples-csv", "s.csv", cwd=tmp_path)
+    proc = run_cli(
+        "range",
+        "--cycle",
+        "nedc",
+        "--samples",
+        "5",
+        "--uncertainty",
+        str(bad),
+        "--samples-csv",
+        "s.csv",
+        cwd=tmp_path,
+    )
     assert proc.returncode == 1
     one_line_error(proc.stderr, "payload_kg", "u.yaml")
     assert not (tmp_path / "s.csv").exists()
-    for args, needle in ((["--samples", "x"], "--samples"), (["--soc-start", "0.01"], "soc_start"),
-                         (["--spread-scale", "-1"], "--spread-scale"),
-                         (["--seed", "-3"], "--seed")):
+    for args, needle in (
+        (["--samples", "x"], "--samples"),
+        (["--soc-start", "0.01"], "soc_start"),
+        (["--spread-scale", "-1"], "--spread-scale"),
+        (["--seed", "-3"], "--seed"),
+    ):
         proc = run_cli("range", "--cycle", "nedc", *args)
         assert proc.returncode == 1, args
         one_line_error(proc.stderr, needle)

@@ -34,10 +34,21 @@ REX = "bmw-i3-2014-rex"
 D3_ROAD_LOAD = ("--coastdown-lbf", "23.6,0.6633,0.0117", "--test-mass-kg", "1443")
 KM_PER_MI = 1.609344
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
-ROW_KEYS = ("file", "distance_km", "measured_battery_energy_wh",
-            "simulated_battery_energy_wh", "error_pct")
-SUMMARY_KEYS = ("n", "mean_error_pct", "mean_abs_error_pct", "median_abs_error_pct",
-                "worst_error_pct", "worst_file")
+ROW_KEYS = (
+    "file",
+    "distance_km",
+    "measured_battery_energy_wh",
+    "simulated_battery_energy_wh",
+    "error_pct",
+)
+SUMMARY_KEYS = (
+    "n",
+    "mean_error_pct",
+    "mean_abs_error_pct",
+    "median_abs_error_pct",
+    "worst_error_pct",
+    "worst_file",
+)
 
 
 def _json(proc) -> dict:
@@ -95,8 +106,7 @@ def syn_dir(tmp_path_factory) -> Path:
 def validated(tmp_path_factory, run_cli):
     """Two TUM trips and the D3 steady-speed test with the Argonne road load, --json."""
     d = tmp_path_factory.mktemp("validated")
-    return run_cli("validate", TRIP_A01, TRIP_A04, D3_STEADY, *D3_ROAD_LOAD, "--json",
-                   cwd=d)
+    return run_cli("validate", TRIP_A01, TRIP_A04, D3_STEADY, *D3_ROAD_LOAD, "--json", cwd=d)
 
 
 @pytest.fixture(scope="module")
@@ -108,7 +118,10 @@ def test_validate_json_structure(vjson):
     assert set(vjson) >= {"vehicle", "files", "summary"}
     assert vjson["vehicle"] == BEV  # the validate default
     assert [Path(r["file"]).name for r in vjson["files"]] == [
-        TRIP_A01.name, TRIP_A04.name, D3_STEADY.name]  # one row per file, in the given order
+        TRIP_A01.name,
+        TRIP_A04.name,
+        D3_STEADY.name,
+    ]  # one row per file, in the given order
     for r in vjson["files"]:
         for k in ROW_KEYS[1:]:
             assert isinstance(r[k], float), (k, r[k])
@@ -160,8 +173,7 @@ def test_validate_d3_steady_matches_sources_and_is_simulated_sensibly(vjson):
 
 
 def test_validate_plot_dir_one_png_per_file(run_cli, tmp_path, syn_dir):
-    proc = run_cli("validate", syn_dir / "plain.csv", TRIP_A04, "--plot-dir", "plots",
-                   cwd=tmp_path)
+    proc = run_cli("validate", syn_dir / "plain.csv", TRIP_A04, "--plot-dir", "plots", cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     plots = tmp_path / "plots"
     assert plots.is_dir()  # created: its parent existed
@@ -214,8 +226,13 @@ def test_validate_plot_dir_same_stem_twice_gives_two_plots(run_cli, tmp_path, sy
 
 
 def test_validate_bad_file_leaves_no_plot_dir(run_cli, one_line_error, tmp_path, syn_dir):
-    proc = run_cli("validate", syn_dir / "plain.csv", syn_dir / "speed_only.csv",
-                   "--plot-dir", tmp_path / "plots")
+    proc = run_cli(
+        "validate",
+        syn_dir / "plain.csv",
+        syn_dir / "speed_only.csv",
+        "--plot-dir",
+        tmp_path / "plots",
+    )
     assert proc.returncode == 1
     one_line_error(proc.stderr, "speed_only.csv", "battery_power_w")
     assert not (tmp_path / "plots").exists()
@@ -270,12 +287,20 @@ def test_validate_climate_model_changes_a_tum_trip(run_cli):
     # the model must cool: more than the blower alone, and the energy must change.
     assert on["hvac_energy_wh"] > 1.2 * h.blower_w * hours
     assert on["simulated_battery_energy_wh"] != pytest.approx(
-        off["simulated_battery_energy_wh"], rel=0.005)
+        off["simulated_battery_energy_wh"], rel=0.005
+    )
 
 
 def test_validate_measured_aux_power_is_used(run_cli, syn_dir):
-    out = _json(run_cli("validate", syn_dir / "plain.csv", syn_dir / "aux0.csv",
-                        syn_dir / "aux1000.csv", "--json"))
+    out = _json(
+        run_cli(
+            "validate",
+            syn_dir / "plain.csv",
+            syn_dir / "aux0.csv",
+            syn_dir / "aux1000.csv",
+            "--json",
+        )
+    )
     e = {Path(r["file"]).name: r["simulated_battery_energy_wh"] for r in out["files"]}
     # A generic file's aux_power_w is an extra load drawn as given (no blower added: that
     # rule is for channels known to be the climate system's HV parts, as in the TUM logs).
@@ -284,15 +309,17 @@ def test_validate_measured_aux_power_is_used(run_cli, syn_dir):
     # Tolerance 1 %: the kernel's rectangles over 0.1 s steps (dt/T = 0.03 %) and any
     # second-order coupling through SoC and the regeneration limits.
     assert e["aux0.csv"] == pytest.approx(e["plain.csv"], rel=1e-9)
-    assert e["aux1000.csv"] - e["plain.csv"] == pytest.approx(1000.0 * SYN_S / 3600.0,
-                                                              rel=0.01)
+    assert e["aux1000.csv"] - e["plain.csv"] == pytest.approx(1000.0 * SYN_S / 3600.0, rel=0.01)
 
 
 @pytest.fixture(scope="module")
 def ambient_runs(run_cli, syn_dir):
     """cold.csv has ambient_c = -10 degC; --ambient-c 30 must not override it."""
-    a = _json(run_cli("validate", syn_dir / "cold.csv", syn_dir / "plain.csv",
-                      "--ambient-c", "30", "--json"))
+    a = _json(
+        run_cli(
+            "validate", syn_dir / "cold.csv", syn_dir / "plain.csv", "--ambient-c", "30", "--json"
+        )
+    )
     b = _json(run_cli("validate", syn_dir / "plain.csv", "--ambient-c", "-10", "--json"))
     return _rows_by_name(a), _rows_by_name(b)
 
@@ -304,7 +331,8 @@ def test_validate_ambient_option_only_without_an_ambient_column(ambient_runs):
     # Same drive, same ambient (-10 degC) once from the column, once from the option:
     # identical inputs, so identical energy (float rounding only).
     assert a["cold.csv"]["simulated_battery_energy_wh"] == pytest.approx(
-        b["plain.csv"]["simulated_battery_energy_wh"], rel=1e-9)
+        b["plain.csv"]["simulated_battery_energy_wh"], rel=1e-9
+    )
 
 
 def test_validate_colder_ambient_costs_more_energy(ambient_runs):
@@ -337,8 +365,9 @@ def test_validate_empty_file(run_cli, one_line_error, tmp_path):
 
 def _nan_speed_file(tmp_path: Path) -> Path:
     p = tmp_path / "speeds.csv"
-    p.write_text("time_s,speed_kmh,battery_power_w\n0,0,100\n1,nan,100\n2,5,100\n",
-                 encoding="utf-8")
+    p.write_text(
+        "time_s,speed_kmh,battery_power_w\n0,0,100\n1,nan,100\n2,5,100\n", encoding="utf-8"
+    )
     return p
 
 
@@ -356,8 +385,7 @@ def test_validate_nan_speed_names_the_value(run_cli, one_line_error, tmp_path):
 
 def test_validate_non_monotonic_time(run_cli, one_line_error, tmp_path):
     p = tmp_path / "back.csv"
-    p.write_text("time_s,speed_kmh,battery_power_w\n0,0,100\n2,1,100\n1,5,100\n",
-                 encoding="utf-8")
+    p.write_text("time_s,speed_kmh,battery_power_w\n0,0,100\n2,1,100\n1,5,100\n", encoding="utf-8")
     proc = run_cli("validate", p)
     assert proc.returncode == 1
     one_line_error(proc.stderr, "back.csv", "time_s")
@@ -400,23 +428,31 @@ def full_runs(run_cli, syn_dir):
     return {
         "plain": _json(run_cli("run", "--cycle", f, "--json")),
         "set": _json(run_cli("run", "--cycle", f, "--cabin-setpoint-c", "22", "--json")),
-        "off": _json(run_cli("run", "--cycle", f, "--cabin-setpoint-c", "22",
-                             "--hvac", "off", "--json")),
+        "off": _json(
+            run_cli("run", "--cycle", f, "--cabin-setpoint-c", "22", "--hvac", "off", "--json")
+        ),
     }
 
 
 def test_run_generic_file_summary(full_runs):
     s = full_runs["plain"]
-    for k in ("wall_energy_wh", "hvac_energy_wh", "charger_efficiency", "ambient_c",
-              "cabin_setpoint_c", "base_load_w"):
+    for k in (
+        "wall_energy_wh",
+        "hvac_energy_wh",
+        "charger_efficiency",
+        "ambient_c",
+        "cabin_setpoint_c",
+        "base_load_w",
+    ):
         assert k in s, k
     assert s["cycle"] == "full"
     assert s["ambient_c"] == pytest.approx(4.0)  # the file's column
     # The charger table's 4 degC point (D3 recharge 18025/20737 = 0.8692, vehicle file).
     assert s["charger_efficiency"] == pytest.approx(18025.0 / 20737.0, abs=1e-4)
     assert s["battery_energy_wh"] > 0.0
-    assert s["wall_energy_wh"] == pytest.approx(s["battery_energy_wh"] / s["charger_efficiency"],
-                                                rel=1e-12)
+    assert s["wall_energy_wh"] == pytest.approx(
+        s["battery_energy_wh"] / s["charger_efficiency"], rel=1e-12
+    )
     assert s["hvac_energy_wh"] == 0.0 and s["cabin_setpoint_c"] is None
     # Distance: the driver follows the 1 Hz trace; 3888.9 m by hand, 1 % for the lag.
     assert s["distance_km"] == pytest.approx(SYN_KM, rel=0.01)
@@ -433,7 +469,8 @@ def test_run_set_point_adds_hvac_energy_to_the_battery(full_runs):
     # The climate load is drawn at the terminals: the battery energy rises by it one to
     # one (1 % for the regen/SoC coupling and the last step, see the aux test above).
     assert on["battery_energy_wh"] - plain["battery_energy_wh"] == pytest.approx(
-        on["hvac_energy_wh"], rel=0.01)
+        on["hvac_energy_wh"], rel=0.01
+    )
     h = evsim.load_vehicle(REX).hvac
     assert on["hvac_energy_wh"] <= (h.heater_max_w / h.heater_cop + h.blower_w) * SYN_S / 3600
 
@@ -448,8 +485,9 @@ def test_run_colder_ambient_more_hvac_energy(run_cli, syn_dir):
     f = syn_dir / "speed_only.csv"  # no ambient column: --ambient-c applies
     hvac = []
     for amb in ("-15", "5", "15"):
-        s = _json(run_cli("run", "--cycle", f, "--cabin-setpoint-c", "22", "--ambient-c", amb,
-                          "--json"))
+        s = _json(
+            run_cli("run", "--cycle", f, "--cabin-setpoint-c", "22", "--ambient-c", amb, "--json")
+        )
         assert s["ambient_c"] == pytest.approx(float(amb))
         hvac.append(s["hvac_energy_wh"])
     assert hvac[0] > hvac[1] > hvac[2] > 0.0  # more heat lost to a colder outside
@@ -463,8 +501,7 @@ def test_run_colder_ambient_more_hvac_energy(run_cli, syn_dir):
 
 
 def test_run_downhill_needs_nothing_from_the_wall(run_cli, syn_dir):
-    s = _json(run_cli("run", "--cycle", syn_dir / "downhill.csv", "--ambient-c", "20",
-                      "--json"))
+    s = _json(run_cli("run", "--cycle", syn_dir / "downhill.csv", "--ambient-c", "20", "--json"))
     # -10 % at 50 km/h: m g sin(a) v = 1443 * 9.81 * 0.0995 * 13.9 ~ 19.6 kW of potential
     # power against ~3 kW of road load: regeneration wins, the battery ends up charged.
     assert s["battery_energy_wh"] < 0.0
@@ -473,9 +510,12 @@ def test_run_downhill_needs_nothing_from_the_wall(run_cli, syn_dir):
 
 @pytest.fixture(scope="module")
 def tum_runs(run_cli):
-    return (_json(run_cli("run", "--cycle", TRIP_A01, "--vehicle", BEV, "--json")),
-            _json(run_cli("run", "--cycle", TRIP_A01, "--vehicle", BEV, "--ambient-c", "-20",
-                          "--json")))
+    return (
+        _json(run_cli("run", "--cycle", TRIP_A01, "--vehicle", BEV, "--json")),
+        _json(
+            run_cli("run", "--cycle", TRIP_A01, "--vehicle", BEV, "--ambient-c", "-20", "--json")
+        ),
+    )
 
 
 def test_run_tum_file(tum_runs):
@@ -484,8 +524,9 @@ def test_run_tum_file(tum_runs):
     # errors change sign, 1 %.
     assert s["distance_km"] == pytest.approx(7.43, rel=0.01)
     assert s["battery_energy_wh"] > 0.0
-    assert s["wall_energy_wh"] == pytest.approx(s["battery_energy_wh"] / s["charger_efficiency"],
-                                                rel=1e-12)
+    assert s["wall_energy_wh"] == pytest.approx(
+        s["battery_energy_wh"] / s["charger_efficiency"], rel=1e-12
+    )
     assert s["hvac_energy_wh"] == 0.0  # no set point: the measured climate power only
     # The file's own ambient: Overview.csv logs 25.5 degC at the start of this sunny June
     # drive; a 17-minute trip stays within 10 K of that.
@@ -512,8 +553,9 @@ def test_hvac_steady_state_matches_the_cabin_heat_balance(ambient_c):
     v = evsim.load_vehicle(BEV)
     h = v.hvac
     setpoint = 22.0
-    res = evsim.simulate(v, _steady_cycle(), dt_s=0.4, ambient_c=ambient_c,
-                         cabin_setpoint_c=setpoint)
+    res = evsim.simulate(
+        v, _steady_cycle(), dt_s=0.4, ambient_c=ambient_c, cabin_setpoint_c=setpoint
+    )
     # Steady state of the cabin (H1 with dT/dt = 0): the climate system supplies
     # Q = UA (T_set - T_amb) - Q_occ - Q_sun, electrically |Q| / COP plus the blower.
     # -5 degC: 90 * 27 - 100 = 2330 W heat -> 2480 W; 35 degC: -1270 W -> 635 + 150 W.

@@ -33,15 +33,22 @@ def test_component_readers_agree_with_the_pandas_readers_bit_for_bit():
     for name in ("i3_motor_efficiency.csv", "i3_inverter_efficiency.csv"):
         a = components.read_efficiency_map(COMPONENTS / name)
         b = components._read_efficiency_map_pandas(COMPONENTS / name)
-        assert _same((a.torque_nm, a.speed_radps, a.efficiency),
-                     (b.torque_nm, b.speed_radps, b.efficiency))
-    pairs = [(components.read_cell_table, components._read_cell_table_pandas,
-              "i3_60ah_cell.csv"),
-             (components.read_no_load_loss, components._read_no_load_loss_pandas,
-              "i3_drive_no_load_loss.csv"),
-             (components.read_resistance_temperature,
-              components._read_resistance_temperature_pandas,
-              "i3_60ah_cell_resistance_vs_temperature.csv")]
+        assert _same(
+            (a.torque_nm, a.speed_radps, a.efficiency), (b.torque_nm, b.speed_radps, b.efficiency)
+        )
+    pairs = [
+        (components.read_cell_table, components._read_cell_table_pandas, "i3_60ah_cell.csv"),
+        (
+            components.read_no_load_loss,
+            components._read_no_load_loss_pandas,
+            "i3_drive_no_load_loss.csv",
+        ),
+        (
+            components.read_resistance_temperature,
+            components._read_resistance_temperature_pandas,
+            "i3_60ah_cell_resistance_vs_temperature.csv",
+        ),
+    ]
     for fast, general, name in pairs:
         assert _same(fast(COMPONENTS / name), general(COMPONENTS / name)), name
 
@@ -60,8 +67,9 @@ def test_resistance_means_of_the_shipped_table_are_those_of_pandas():
 def test_a_bad_table_still_gets_the_readers_message(tmp_path):
     # A blank cell is not plain: the general reader reads it and names the column.
     p = tmp_path / "cells.csv"
-    p.write_text("soc,ocv_v,r0_ohm,r1_ohm,c1_f\n0,3.2,0.001,0.001,\n1,4.1,0.001,0.001,3\n",
-                 encoding="utf-8")
+    p.write_text(
+        "soc,ocv_v,r0_ohm,r1_ohm,c1_f\n0,3.2,0.001,0.001,\n1,4.1,0.001,0.001,3\n", encoding="utf-8"
+    )
     with pytest.raises(EvsimInputError, match="must be a finite positive number") as info:
         components.read_cell_table(p)
     assert info.value.field == "c1_f" and str(p) in str(info.value)

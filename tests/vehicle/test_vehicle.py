@@ -91,8 +91,14 @@ def test_every_parameter_has_a_source(name):
 
 def test_bev_inherits_rex_sources_through_extends(rex, bev):
     # Sections the BEV file does not touch keep the REx's sources verbatim.
-    for key in ("transmission.efficiency", "motor.max_torque_nm", "battery.cells_series",
-                "auxiliaries.devices_w", "regen.max_power_at_wheels_w", "driver"):
+    for key in (
+        "transmission.efficiency",
+        "motor.max_torque_nm",
+        "battery.cells_series",
+        "auxiliaries.devices_w",
+        "regen.max_power_at_wheels_w",
+        "driver",
+    ):
         assert bev.sources[key] == rex.sources[key]
     # Those it overrides carry the BEV's own source.
     assert "EPA" in bev.sources["body.mass_kg"]
@@ -118,10 +124,10 @@ def test_bev_rotating_inertia_matches_its_source(bev):
     # The source: delta = 1 + J/(M r^2), J = 12.5 kg m^2, M = 1417.5 kg, r = 0.3498 m
     # = 1 + 12.5 / 173.44 = 1.0721; the file keeps three decimals (+-0.0005).
     assert bev.body.rotating_inertia_factor == pytest.approx(
-        1.0 + 12.5 / (1417.5 * 0.3498**2), abs=5e-4)
+        1.0 + 12.5 / (1417.5 * 0.3498**2), abs=5e-4
+    )
     # ... with the tyre radius of its own source: 155/70 R19, (19*25.4 + 2*0.7*155)/2 mm.
-    assert bev.body.wheel_radius_m == pytest.approx((19 * 25.4 + 2 * 0.70 * 155) / 2000,
-                                                    abs=5e-5)
+    assert bev.body.wheel_radius_m == pytest.approx((19 * 25.4 + 2 * 0.70 * 155) / 2000, abs=5e-5)
 
 
 def test_bev_extends_rex(rex, bev):
@@ -142,8 +148,9 @@ def test_bev_extends_rex(rex, bev):
 
 
 def test_extends_a_preset_from_a_user_file(write_vehicle):
-    p = write_vehicle("heavy.yaml", text="extends: bmw-i3-2014-rex\nname: heavy-i3\n"
-                      "body:\n  mass_kg: 1600.0\n")
+    p = write_vehicle(
+        "heavy.yaml", text="extends: bmw-i3-2014-rex\nname: heavy-i3\nbody:\n  mass_kg: 1600.0\n"
+    )
     v = load_vehicle(p)
     assert v.name == "heavy-i3"
     assert v.origin == str(p)
@@ -155,18 +162,22 @@ def test_extends_a_preset_from_a_user_file(write_vehicle):
 
 
 def test_extends_a_sibling_file(write_vehicle):
-    write_vehicle("base.yaml", text="extends: bmw-i3-2014-rex\nname: base\n"
-                  "body:\n  mass_kg: 1500.0\n")
-    p = write_vehicle("child.yaml", text="extends: base.yaml\nname: child\n"
-                      "body:\n  drag_coefficient: 0.25\n")
+    write_vehicle(
+        "base.yaml", text="extends: bmw-i3-2014-rex\nname: base\nbody:\n  mass_kg: 1500.0\n"
+    )
+    p = write_vehicle(
+        "child.yaml", text="extends: base.yaml\nname: child\nbody:\n  drag_coefficient: 0.25\n"
+    )
     v = load_vehicle(p)
     assert (v.name, v.body.mass_kg, v.body.drag_coefficient) == ("child", 1500.0, 0.25)
     assert v.transmission.gear_ratio == 9.7
 
 
 def test_extends_still_validates(write_vehicle):
-    p = write_vehicle("bad_child.yaml", text="extends: bmw-i3-2014-rex\nname: x\n"
-                      "transmission:\n  efficiency: 1.5\n")
+    p = write_vehicle(
+        "bad_child.yaml",
+        text="extends: bmw-i3-2014-rex\nname: x\ntransmission:\n  efficiency: 1.5\n",
+    )
     with pytest.raises(EvsimInputError) as info:
         load_vehicle(p)
     assert info.value.field == "transmission.efficiency"
@@ -180,19 +191,44 @@ BAD_VEHICLES = [
     # (id, dotted path, value or DELETE, field named, value named or None)
     ("negative mass", "body.mass_kg", -1390.0, "body.mass_kg", "-1390"),
     ("zero mass", "body.mass_kg", 0.0, "body.mass_kg", "0.0"),
-    ("transmission efficiency > 1", "transmission.efficiency", 1.2,
-     "transmission.efficiency", "1.2"),
-    ("coulombic efficiency > 1", "battery.coulombic_efficiency", 1.05,
-     "battery.coulombic_efficiency", "1.05"),
-    ("dcdc efficiency > 1", "auxiliaries.dcdc_efficiency", 1.1,
-     "auxiliaries.dcdc_efficiency", "1.1"),
+    (
+        "transmission efficiency > 1",
+        "transmission.efficiency",
+        1.2,
+        "transmission.efficiency",
+        "1.2",
+    ),
+    (
+        "coulombic efficiency > 1",
+        "battery.coulombic_efficiency",
+        1.05,
+        "battery.coulombic_efficiency",
+        "1.05",
+    ),
+    (
+        "dcdc efficiency > 1",
+        "auxiliaries.dcdc_efficiency",
+        1.1,
+        "auxiliaries.dcdc_efficiency",
+        "1.1",
+    ),
     ("zero efficiency", "transmission.efficiency", 0.0, "transmission.efficiency", "0.0"),
     ("soc start > 1", "battery.soc_start", 1.2, "battery.soc_start", "1.2"),
     ("negative drag", "body.drag_coefficient", -0.3, "body.drag_coefficient", "-0.3"),
-    ("inertia factor < 1", "body.rotating_inertia_factor", 0.9,
-     "body.rotating_inertia_factor", "0.9"),
-    ("negative device power", "auxiliaries.devices_w.audio", -35.0,
-     "auxiliaries.devices_w.audio", "-35"),
+    (
+        "inertia factor < 1",
+        "body.rotating_inertia_factor",
+        0.9,
+        "body.rotating_inertia_factor",
+        "0.9",
+    ),
+    (
+        "negative device power",
+        "auxiliaries.devices_w.audio",
+        -35.0,
+        "auxiliaries.devices_w.audio",
+        "-35",
+    ),
     ("fractional cell count", "battery.cells_series", 96.5, "battery.cells_series", "96.5"),
     ("text mass", "body.mass_kg", "heavy", "body.mass_kg", "heavy"),
     ("infinite torque", "motor.max_torque_nm", math.inf, "motor.max_torque_nm", "inf"),
@@ -205,8 +241,9 @@ BAD_VEHICLES = [
 ]
 
 
-@pytest.mark.parametrize("path, value, field, shown", [b[1:] for b in BAD_VEHICLES],
-                         ids=[b[0] for b in BAD_VEHICLES])
+@pytest.mark.parametrize(
+    "path, value, field, shown", [b[1:] for b in BAD_VEHICLES], ids=[b[0] for b in BAD_VEHICLES]
+)
 def test_bad_vehicle_file_names_file_field_value(write_rex_variant, path, value, field, shown):
     p = write_rex_variant("bad.yaml", path, value, delete=value == "DELETE")
     with pytest.raises(EvsimInputError) as info:
@@ -220,11 +257,14 @@ def test_bad_vehicle_file_names_file_field_value(write_rex_variant, path, value,
         assert shown in msg
 
 
-@pytest.mark.parametrize("path, value, field", [
-    ("regen.speed_full_kmh", 5.0, "regen"),  # u2 must exceed u1 (Figure 6)
-    ("battery.cell_voltage_max_v", 2.0, "battery"),  # window upside down
-    ("road_load.model", "coastdown", "road_load"),  # coast-down without coefficients
-])
+@pytest.mark.parametrize(
+    "path, value, field",
+    [
+        ("regen.speed_full_kmh", 5.0, "regen"),  # u2 must exceed u1 (Figure 6)
+        ("battery.cell_voltage_max_v", 2.0, "battery"),  # window upside down
+        ("road_load.model", "coastdown", "road_load"),  # coast-down without coefficients
+    ],
+)
 def test_cross_field_checks(write_rex_variant, path, value, field):
     p = write_rex_variant("cross.yaml", path, value)
     with pytest.raises(EvsimInputError) as info:
@@ -242,11 +282,14 @@ def test_case2_naming_an_unknown_device_is_rejected(write_vehicle, rex_dict):
     assert info.value.field == "auxiliaries"
 
 
-@pytest.mark.parametrize("text, what", [
-    ("- just\n- a list\n", "mapping"),
-    ("body: [unclosed\n", "cannot read"),
-    ("", "mapping"),
-])
+@pytest.mark.parametrize(
+    "text, what",
+    [
+        ("- just\n- a list\n", "mapping"),
+        ("body: [unclosed\n", "cannot read"),
+        ("", "mapping"),
+    ],
+)
 def test_unreadable_vehicle_file(write_vehicle, text, what):
     p = write_vehicle("junk.yaml", text=text)
     with pytest.raises(EvsimInputError, match=what) as info:
@@ -300,21 +343,25 @@ def test_load_vehicle_with_overrides(rex):
 
 
 def test_overrides_may_add_keys_to_mapping_sections(rex):
-    v = rex.with_overrides({"body.test_mass_kg.wltp": 1500.0,
-                            "auxiliaries.devices_w.seat_heater": 100.0})
+    v = rex.with_overrides(
+        {"body.test_mass_kg.wltp": 1500.0, "auxiliaries.devices_w.seat_heater": 100.0}
+    )
     assert v.body.test_mass_kg["wltp"] == 1500.0
     # eq 12's P_Ac sums the named devices: 100 W + Table 3's audio 35 W.
     assert v.aux_devices_power_w(["seat_heater", "audio"]) == 135.0
 
 
-@pytest.mark.parametrize("path, value, named", [
-    ("body.nosuch", 1.0, "body.nosuch"),
-    ("chassis.mass_kg", 1.0, "chassis"),
-    ("body.mass_kg.value", 1.0, "body.mass_kg.value"),
-    ("body", 1.0, "body"),  # replacing a section by a number
-    ("mass_kg", 1.0, "mass_kg"),
-    ("road_load.coastdown.d_lbf", 1.0, "road_load.coastdown"),
-])
+@pytest.mark.parametrize(
+    "path, value, named",
+    [
+        ("body.nosuch", 1.0, "body.nosuch"),
+        ("chassis.mass_kg", 1.0, "chassis"),
+        ("body.mass_kg.value", 1.0, "body.mass_kg.value"),
+        ("body", 1.0, "body"),  # replacing a section by a number
+        ("mass_kg", 1.0, "mass_kg"),
+        ("road_load.coastdown.d_lbf", 1.0, "road_load.coastdown"),
+    ],
+)
 def test_bad_override_path(rex, path, value, named):
     with pytest.raises(EvsimInputError) as info:
         rex.with_overrides({path: value})
@@ -326,9 +373,16 @@ def test_bad_override_path(rex, path, value, named):
 
 
 def test_coastdown_option(rex):
-    v = rex.with_overrides({"road_load.model": "coastdown",
-                            "road_load.coastdown": {"a_lbf": 22.9, "b_lbf_per_mph": 0.346,
-                                                    "c_lbf_per_mph2": 0.01626}})
+    v = rex.with_overrides(
+        {
+            "road_load.model": "coastdown",
+            "road_load.coastdown": {
+                "a_lbf": 22.9,
+                "b_lbf_per_mph": 0.346,
+                "c_lbf_per_mph2": 0.01626,
+            },
+        }
+    )
     assert v.road_load.model == "coastdown"
     p = v.compile().params[0]
     assert p["coastdown"] == 1.0
@@ -368,8 +422,10 @@ def test_compiled_arrays_have_the_right_shapes(name):
     p = cv.params[0]
     assert all(np.isfinite(p[name]) for name in PARAMS.names)
     tb = cv.tables
-    for t, w, eff in ((tb.motor_torque_nm, tb.motor_speed_radps, tb.motor_efficiency),
-                      (tb.inverter_torque_nm, tb.inverter_speed_radps, tb.inverter_efficiency)):
+    for t, w, eff in (
+        (tb.motor_torque_nm, tb.motor_speed_radps, tb.motor_efficiency),
+        (tb.inverter_torque_nm, tb.inverter_speed_radps, tb.inverter_efficiency),
+    ):
         assert eff.shape == (t.size, w.size)
         assert eff.dtype == np.float64 and eff.flags.c_contiguous
         assert np.all(np.diff(t) > 0) and np.all(np.diff(w) > 0)
@@ -403,8 +459,12 @@ def test_compiled_parameters_by_hand(rex):
 def test_case2_device_sets(rex):
     # Paper section 3.1.1 (NEDC) and 3.1.2 (EPA): the devices each test switches on.
     assert set(rex.case2_devices("nedc")) == {"driving_control", "energy_management"}
-    assert set(rex.case2_devices("sc03")) == {"air_conditioner", "head_tail_lamps",
-                                              "driving_control", "energy_management"}
+    assert set(rex.case2_devices("sc03")) == {
+        "air_conditioner",
+        "head_tail_lamps",
+        "driving_control",
+        "energy_management",
+    }
     assert set(rex.case2_devices("wltc_class3b")) == set(rex.case2_devices("default"))
     # Table 3: 120 + 150 + 150 W for the EPA set.
     assert rex.aux_devices_power_w(rex.case2_devices("hwfet")) == 420.0

@@ -24,8 +24,9 @@ COMPILED_PACKAGES = ("core", "physics")
 """The sub-packages whose modules hold compiled functions (all of them, and only them)."""
 
 
-def sources_digest(package_dir: Path = PACKAGE_DIR,
-                   packages: tuple[str, ...] = COMPILED_PACKAGES) -> str:
+def sources_digest(
+    package_dir: Path = PACKAGE_DIR, packages: tuple[str, ...] = COMPILED_PACKAGES
+) -> str:
     """SHA-256 over the names and contents of the ``.py`` files of ``packages``."""
     h = hashlib.sha256()
     for sub in packages:
@@ -86,8 +87,10 @@ def install() -> None:
     impl = _impl_class()
     if any(getattr(c, "_evsim", False) for c in impl._locator_classes):
         return
-    ours = [type(f"Evsim{base.__name__.lstrip('_')}", (_PackageStamp, base), {"_evsim": True})
-            for base in _numba_locators()]
+    ours = [
+        type(f"Evsim{base.__name__.lstrip('_')}", (_PackageStamp, base), {"_evsim": True})
+        for base in _numba_locators()
+    ]
     impl._locator_classes = [*ours, *impl._locator_classes]
 
 

@@ -38,25 +38,48 @@ def _layout(*names: str, flags: tuple[str, ...] = ()) -> np.dtype:
 
 PARAMS = _layout(
     # body and road (paper Table 1, eq 7, 23-28)
-    "mass_kg", "rotating_inertia_factor", "drag_coefficient", "frontal_area_m2",
-    "adhesion_coefficient", "wheel_radius_m", "gravity_mps2", "wind_speed_mps",
-    "rolling_base_coefficient", "rolling_speed_scale_mps",
+    "mass_kg",
+    "rotating_inertia_factor",
+    "drag_coefficient",
+    "frontal_area_m2",
+    "adhesion_coefficient",
+    "wheel_radius_m",
+    "gravity_mps2",
+    "wind_speed_mps",
+    "rolling_base_coefficient",
+    "rolling_speed_scale_mps",
     # coast-down road load F = A + B v + C v^2 in SI units
-    "coastdown_a_n", "coastdown_b_n_per_mps", "coastdown_c_n_per_mps2",
+    "coastdown_a_n",
+    "coastdown_b_n_per_mps",
+    "coastdown_c_n_per_mps2",
     "coastdown_air_density_kgpm3",
     # transmission (eq 19-21) and machine (eq 11, Figure 2)
-    "gear_ratio", "gear_efficiency", "max_torque_nm", "max_power_w", "max_speed_radps",
+    "gear_ratio",
+    "gear_efficiency",
+    "max_torque_nm",
+    "max_power_w",
+    "max_speed_radps",
     "loss_scale",
     # regenerative braking (eq 4-10, Figure 6); the power limit at the motor shaft (eq 20)
-    "regen_max_power_motor_w", "regen_speed_off_kmh", "regen_speed_full_kmh",
-    "regen_max_deceleration_mps2", "regen_max_soc",
+    "regen_max_power_motor_w",
+    "regen_speed_off_kmh",
+    "regen_speed_full_kmh",
+    "regen_max_deceleration_mps2",
+    "regen_max_soc",
     # driver (eq 6)
-    "p_gain", "i_gain",
+    "p_gain",
+    "i_gain",
     # battery (eq 13-18)
-    "cells_series", "cells_parallel", "cell_capacity_ah", "cell_voltage_min_v",
-    "cell_voltage_max_v", "coulombic_efficiency",
+    "cells_series",
+    "cells_parallel",
+    "cell_capacity_ah",
+    "cell_voltage_min_v",
+    "cell_voltage_max_v",
+    "coulombic_efficiency",
     # auxiliaries (eq 12) and the always-on load
-    "dcdc_efficiency", "lv_battery_efficiency", "base_load_w",
+    "dcdc_efficiency",
+    "lv_battery_efficiency",
+    "base_load_w",
     flags=(
         "coastdown",  # the road load is the coast-down form, not eq 24-25 and 28
         "no_load_in_road_load",  # the coast-down road load holds the drive's no-load loss
@@ -66,7 +89,8 @@ PARAMS = _layout(
 """Vehicle parameters, one record."""
 
 OPTIONS = _layout(
-    "dt_s", "soc_start",
+    "dt_s",
+    "soc_start",
     "aux_device_w",  # P_Ac of eq 12: the switched-on devices of Table 3 [W]
     "soc_min",  # stop once the SoC is down to this (<= 0: never)
     "trace_tolerance_mps",  # stop once the battery has held the car this far below ...
@@ -78,7 +102,8 @@ OPTIONS = _layout(
 """Options of one run, one record."""
 
 INPUTS = _layout(
-    "speed_ref_mps", "grade_pct",
+    "speed_ref_mps",
+    "grade_pct",
     "aux_extra_w",  # extra HV load: measured or modelled climate power, a constant load [W]
     "air_density_kgpm3",
     "resistance_factor",  # cell R0, R1 at the cell temperature over the table's [-]
@@ -88,27 +113,59 @@ INPUTS = _layout(
 """Per-step inputs, a row a step."""
 
 CHANNELS = _layout(
-    "speed_ref_mps", "speed_mps", "accel_mps2", "driver_command_pct", "accel_cmd",
-    "brake_cmd", "regen_brake_cmd", "friction_brake_cmd", "motor_torque_nm", "motor_speed_rpm",
-    "motor_mech_power_w", "motor_elec_power_w", "aux_power_w", "battery_power_w",
-    "battery_voltage_v", "battery_current_a", "soc", "tractive_force_n", "regen_force_n",
-    "friction_force_n", "aero_force_n", "rolling_force_n", "grade_force_n", "grade_pct",
+    "speed_ref_mps",
+    "speed_mps",
+    "accel_mps2",
+    "driver_command_pct",
+    "accel_cmd",
+    "brake_cmd",
+    "regen_brake_cmd",
+    "friction_brake_cmd",
+    "motor_torque_nm",
+    "motor_speed_rpm",
+    "motor_mech_power_w",
+    "motor_elec_power_w",
+    "aux_power_w",
+    "battery_power_w",
+    "battery_voltage_v",
+    "battery_current_a",
+    "soc",
+    "tractive_force_n",
+    "regen_force_n",
+    "friction_force_n",
+    "aero_force_n",
+    "rolling_force_n",
+    "grade_force_n",
+    "grade_pct",
 )
 """Per-step outputs. Row k holds the state at the start of step k and the step's
 powers and forces; the last row filled holds the final state, with zero power."""
 
 TOTALS = _layout(
     # where the energy went [J] (the breakdown of :class:`evsim.Result`)
-    "aero_j", "rolling_j", "grade_j", "inertia_j", "friction_brakes_j",
-    "motor_inverter_losses_j", "transmission_losses_j", "battery_losses_j", "auxiliaries_j",
+    "aero_j",
+    "rolling_j",
+    "grade_j",
+    "inertia_j",
+    "friction_brakes_j",
+    "motor_inverter_losses_j",
+    "transmission_losses_j",
+    "battery_losses_j",
+    "auxiliaries_j",
     # energy through the drive and the battery terminals [J]
-    "traction_j", "regen_j", "battery_out_j", "battery_in_j", "chemical_j",
+    "traction_j",
+    "regen_j",
+    "battery_out_j",
+    "battery_in_j",
+    "chemical_j",
     "regen_wheel_j",  # taken from the wheels by regeneration
     "released_j",  # kinetic and potential energy given up (0 in steps that gain it)
     "distance_m",
     "steps",  # rows filled
-    "soc_start", "soc_end",
-    "speed_error_max_mps", "speed_error_min_mps",  # extremes of actual minus reference
+    "soc_start",
+    "soc_end",
+    "speed_error_max_mps",
+    "speed_error_min_mps",  # extremes of actual minus reference
     "speed_band_outside_steps",  # steps outside the drive-trace tolerance band
     "limited_below_trace_s",  # time the powertrain's limits held the car below the trace
     "stop_reason",  # index into :data:`STOP_REASONS`
@@ -116,7 +173,10 @@ TOTALS = _layout(
 """Accumulators of one run, one record."""
 
 STATE = _layout(
-    "speed_mps", "pi_integral_mps_s", "soc", "polarisation_v",
+    "speed_mps",
+    "pi_integral_mps_s",
+    "soc",
+    "polarisation_v",
     "lag_s",  # time on end the battery's limit has held the car below the trace
 )
 """What carries over from one step to the next, one record."""

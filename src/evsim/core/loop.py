@@ -47,8 +47,9 @@ def _final_row(p, row, ocv_v: float, r0_ohm: float, v1_v: float) -> None:
     row.aux_power_w = row.battery_power_w = row.battery_current_a = 0.0
     row.tractive_force_n = row.regen_force_n = row.friction_force_n = 0.0
     row.aero_force_n = row.rolling_force_n = row.grade_force_n = 0.0
-    row.battery_voltage_v = pack_voltage_v(terminal_voltage_v(ocv_v, r0_ohm, 0.0, v1_v),
-                                           p.cells_series)
+    row.battery_voltage_v = pack_voltage_v(
+        terminal_voltage_v(ocv_v, r0_ohm, 0.0, v1_v), p.cells_series
+    )
 
 
 @compiled
@@ -61,8 +62,15 @@ def _stop_reason(o, st) -> int:
 
 
 @compiled_loop
-def run(params: np.ndarray, tb: Tables, inputs: np.ndarray, options: np.ndarray,
-        state: np.ndarray, out: np.ndarray, totals: np.ndarray) -> int:
+def run(
+    params: np.ndarray,
+    tb: Tables,
+    inputs: np.ndarray,
+    options: np.ndarray,
+    state: np.ndarray,
+    out: np.ndarray,
+    totals: np.ndarray,
+) -> int:
     """Simulate the schedule ``inputs`` (:data:`~evsim.core.layouts.INPUTS`) from rest
     on the trace at ``options[0].soc_start``; fill ``out``
     (:data:`~evsim.core.layouts.CHANNELS`: one row per step, or one row), ``totals[0]``
@@ -91,12 +99,10 @@ def run(params: np.ndarray, tb: Tables, inputs: np.ndarray, options: np.ndarray,
             break
         v_ref_next = inputs[k + 1].speed_ref_mps
         # road load at the start of the step (eq 23-25, 28): the trace needs it backward
-        row.aero_force_n, row.rolling_force_n, row.grade_force_n = s.road_step(
-            p, inp, st.speed_mps)
+        row.aero_force_n, row.rolling_force_n, row.grade_force_n = s.road_step(p, inp, st.speed_mps)
         # driver (eq 6), or the pedals the trace needs
         if o.backward:
-            cmd, d_a, d_b = s.trace_step(p, st.speed_mps, v_ref_next, row.aero_force_n,
-                                         row.rolling_force_n, row.grade_force_n, x_bmax, dt)
+            cmd, d_a, d_b = s.trace_step(p, row, v_ref_next, x_bmax, dt)
         else:
             cmd, d_a, d_b = s.driver_step(p, st, v_ref_next, dt)
         # machine torque (eq 11) and braking strategy (eq 4-10)
@@ -104,13 +110,15 @@ def run(params: np.ndarray, tb: Tables, inputs: np.ndarray, options: np.ndarray,
         # electrical limits and auxiliaries (eq 12); regeneration the battery cannot take
         w_m = motor_speed_radps(st.speed_mps, p.gear_ratio, p.wheel_radius_m)
         eta = s.drive_efficiency(p, tb, row.motor_torque_nm, w_m)
-        p_max, p_min, row.aux_power_w = s.limits_step(p, st.soc, ocv - st.polarisation_v, r0,
-                                                      dt, s.aux_load_w(p, inp, o.aux_device_w))
+        p_max, p_min, row.aux_power_w = s.limits_step(
+            p, st.soc, ocv - st.polarisation_v, r0, dt, s.aux_load_w(p, inp, o.aux_device_w)
+        )
         if row.motor_torque_nm < 0.0:
             eta = s.shed_regen(p, tb, row, eta, row.aux_power_w, p_min)
         # transmission and dynamics (eq 21, 26): the new speed
         v_next, row.motor_mech_power_w, row.motor_elec_power_w, limited = s.solve_step(
-            p, tb, row, eta, row.aux_power_w, p_max, p_min, dt)
+            p, tb, row, eta, row.aux_power_w, p_max, p_min, dt
+        )
         if o.backward and abs(v_next - v_ref_next) < BACKWARD_SNAP_MPS:
             v_next = v_ref_next
         # battery (eq 13-18)
@@ -135,8 +143,7 @@ def allocate(n_steps: int, record: str = "full") -> tuple[np.ndarray, np.ndarray
     reused row (``"summary"``)."""
     if record not in ("full", "summary"):
         raise ValueError(f"record must be 'full' or 'summary', not {record!r}")
-    return (np.zeros(n_steps if record == "full" else 1, dtype=CHANNELS),
-            np.zeros(1, dtype=TOTALS))
+    return (np.zeros(n_steps if record == "full" else 1, dtype=CHANNELS), np.zeros(1, dtype=TOTALS))
 
 
 def new_state() -> np.ndarray:

@@ -96,8 +96,12 @@ def cell_state(tb, soc: float, resistance_factor: float) -> tuple[float, float, 
     """Open-circuit voltage [V], R0 [ohm], R1 [ohm] and C1 [F] of a cell at ``soc``
     (the Thevenin parameters of eq 13-14), the resistances at the cell temperature."""
     i, w = find_interval(tb.cell_soc, soc)
-    return (interp_at(tb.cell_ocv_v, i, w), interp_at(tb.cell_r0_ohm, i, w) * resistance_factor,
-            interp_at(tb.cell_r1_ohm, i, w) * resistance_factor, interp_at(tb.cell_c1_f, i, w))
+    return (
+        interp_at(tb.cell_ocv_v, i, w),
+        interp_at(tb.cell_r0_ohm, i, w) * resistance_factor,
+        interp_at(tb.cell_r1_ohm, i, w) * resistance_factor,
+        interp_at(tb.cell_c1_f, i, w),
+    )
 
 
 # ---- driver -----------------------------------------------------------------------------
@@ -108,15 +112,17 @@ def driver_step(p, st, speed_ref_next_mps: float, dt_s: float) -> tuple[float, f
     Returns the command [%] and the accelerator and brake commands D_A, D_B [-];
     advances the integral of the speed error in ``st``.
     """
-    cmd, st.pi_integral_mps_s = pi_driver_step(speed_ref_next_mps - st.speed_mps,
-                                               st.pi_integral_mps_s, p.p_gain, p.i_gain, dt_s)
+    cmd, st.pi_integral_mps_s = pi_driver_step(
+        speed_ref_next_mps - st.speed_mps, st.pi_integral_mps_s, p.p_gain, p.i_gain, dt_s
+    )
     d_a, d_b = split_pedal_commands(cmd)
     return cmd, d_a, d_b
 
 
 @compiled
-def trace_step(p, speed_mps: float, speed_ref_next_mps: float, f_aero: float, f_roll: float,
-               f_grade: float, max_brake_n: float, dt_s: float) -> tuple[float, float, float]:
+def trace_step(
+    p, row, speed_ref_next_mps: float, max_brake_n: float, dt_s: float
+) -> tuple[float, float, float]:
     """Backward mode: the pedal commands that put the car on the trace's next point.
 
     The wheel force is what the trace asks for: grade, rolling, aerodynamic and
@@ -128,10 +134,14 @@ def trace_step(p, speed_mps: float, speed_ref_next_mps: float, f_aero: float, f_
     follow. Standing still with the trace, no pedal (the car is held by rolling
     resistance, or by the brake if the slope is steeper than that).
 
-    Returns the command [%] and D_A, D_B [-].
+    Reads the speed and the road load of the step from ``row``; returns the command [%]
+    and D_A, D_B [-].
     """
-    f_inertia = inertia_resistance_n(p.rotating_inertia_factor, p.mass_kg,
-                                     (speed_ref_next_mps - speed_mps) / dt_s)
+    speed_mps = row.speed_mps
+    f_aero, f_roll, f_grade = row.aero_force_n, row.rolling_force_n, row.grade_force_n
+    f_inertia = inertia_resistance_n(
+        p.rotating_inertia_factor, p.mass_kg, (speed_ref_next_mps - speed_mps) / dt_s
+    )
     need = f_grade + f_roll + f_aero + f_inertia
     if need >= 0.0 and speed_mps <= 0.0 and speed_ref_next_mps <= 0.0:
         return 0.0, 0.0, 0.0
@@ -140,10 +150,15 @@ def trace_step(p, speed_mps: float, speed_ref_next_mps: float, f_aero: float, f_
         return -COMMAND_LIMIT_PCT * d_b, 0.0, d_b
     v_avg = 0.5 * (speed_mps + speed_ref_next_mps)
     f_trans = transmission_resistance_n(f_roll, f_aero, f_grade, f_inertia, p.gear_efficiency)
-    torque = (wheel_power_w(f_grade, f_roll, f_aero, f_inertia, f_trans, v_avg)
-              / motor_speed_radps(v_avg, p.gear_ratio, p.wheel_radius_m))
-    t_env = torque_envelope_nm(motor_speed_radps(speed_mps, p.gear_ratio, p.wheel_radius_m),
-                               p.max_torque_nm, p.max_power_w, p.max_speed_radps)
+    torque = wheel_power_w(f_grade, f_roll, f_aero, f_inertia, f_trans, v_avg) / motor_speed_radps(
+        v_avg, p.gear_ratio, p.wheel_radius_m
+    )
+    t_env = torque_envelope_nm(
+        motor_speed_radps(speed_mps, p.gear_ratio, p.wheel_radius_m),
+        p.max_torque_nm,
+        p.max_power_w,
+        p.max_speed_radps,
+    )
     d_a = min(torque / t_env, 1.0) if t_env > 0.0 else 1.0
     return COMMAND_LIMIT_PCT * d_a, d_a, 0.0
 
@@ -164,18 +179,21 @@ def demand_step(p, row, soc: float, d_a: float, d_b: float, max_brake_n: float) 
     d_b_fric = 0.0
     if d_b > 0.0:
         t_lim = regen_torque_limit_nm(w_m, p.regen_max_power_motor_w, t_env)
-        em = available_regen_command(t_lim, p.gear_ratio, p.gear_efficiency, p.wheel_radius_m,
-                                     max_brake_n)
+        em = available_regen_command(
+            t_lim, p.gear_ratio, p.gear_efficiency, p.wheel_radius_m, max_brake_n
+        )
         em *= regen_speed_factor(v * MPS_TO_KMH, p.regen_speed_off_kmh, p.regen_speed_full_kmh)
-        em *= regen_deceleration_factor(max_brake_n * d_b / p.mass_kg,
-                                        p.regen_max_deceleration_mps2)
+        em *= regen_deceleration_factor(
+            max_brake_n * d_b / p.mass_kg, p.regen_max_deceleration_mps2
+        )
         em *= regen_soc_factor(soc, p.regen_max_soc)
         d_b_regen, d_b_fric = series_brake_split(d_b, em)
     row.regen_force_n = brake_force_n(max_brake_n, d_b_regen)
     row.friction_force_n = brake_force_n(max_brake_n, d_b_fric)
     if row.regen_force_n > 0.0:
-        row.motor_torque_nm = -regen_motor_torque_nm(row.regen_force_n, p.wheel_radius_m,
-                                                     p.gear_ratio, p.gear_efficiency)
+        row.motor_torque_nm = -regen_motor_torque_nm(
+            row.regen_force_n, p.wheel_radius_m, p.gear_ratio, p.gear_efficiency
+        )
 
 
 @compiled
@@ -187,14 +205,16 @@ def drive_efficiency(p, tb, torque_nm: float, speed_radps: float) -> float:
     if p.maps_share_grid:
         i, wx = find_interval(tb.motor_torque_nm, torque_nm)
         j, wy = find_interval(tb.motor_speed_radps, speed_radps)
-        return (interp_grid(tb.motor_efficiency, i, wx, j, wy)
-                * interp_grid(tb.inverter_efficiency, i, wx, j, wy))
+        return interp_grid(tb.motor_efficiency, i, wx, j, wy) * interp_grid(
+            tb.inverter_efficiency, i, wx, j, wy
+        )
     i, wx = find_interval(tb.motor_torque_nm, torque_nm)
     j, wy = find_interval(tb.motor_speed_radps, speed_radps)
     k, vx = find_interval(tb.inverter_torque_nm, torque_nm)
     m, vy = find_interval(tb.inverter_speed_radps, speed_radps)
-    return (interp_grid(tb.motor_efficiency, i, wx, j, wy)
-            * interp_grid(tb.inverter_efficiency, k, vx, m, vy))
+    return interp_grid(tb.motor_efficiency, i, wx, j, wy) * interp_grid(
+        tb.inverter_efficiency, k, vx, m, vy
+    )
 
 
 @compiled
@@ -204,7 +224,8 @@ def drive_power_w(p, tb, mech_w: float, eta: float, speed_radps: float) -> float
     ``loss_scale`` (1 unless calibrated)."""
     if p.no_load_in_road_load:
         p_el = load_dependent_electrical_power_w(
-            mech_w, eta, interp1(tb.no_load_speed_radps, tb.no_load_loss_w, abs(speed_radps)))
+            mech_w, eta, interp1(tb.no_load_speed_radps, tb.no_load_loss_w, abs(speed_radps))
+        )
     else:
         p_el = electrical_power_w(mech_w, eta)
     return mech_w + p.loss_scale * (p_el - mech_w)
@@ -212,14 +233,16 @@ def drive_power_w(p, tb, mech_w: float, eta: float, speed_radps: float) -> float
 
 # ---- electrical limits ------------------------------------------------------------------
 @compiled
-def limits_step(p, soc: float, source_v: float, r0_ohm: float, dt_s: float,
-                aux_w: float) -> tuple[float, float, float]:
+def limits_step(
+    p, soc: float, source_v: float, r0_ohm: float, dt_s: float, aux_w: float
+) -> tuple[float, float, float]:
     """Pack power limits [W]: discharge (>= 0) and charge (<= 0), from the cut-off
     voltages and from the charge left (so that SoC stays within 0..1); and the
     auxiliary load [W] the pack can feed (an empty pack cannot feed it either)."""
     n_cells = p.cells_series * p.cells_parallel
-    p_max_c, p_min_c = cell_power_limits_w(source_v, r0_ohm, p.cell_voltage_min_v,
-                                           p.cell_voltage_max_v)
+    p_max_c, p_min_c = cell_power_limits_w(
+        source_v, r0_ohm, p.cell_voltage_min_v, p.cell_voltage_max_v
+    )
     i_hi, i_lo = charge_limited_currents_a(soc, p.cell_capacity_ah, p.coulombic_efficiency, dt_s)
     p_max = min(p_max_c, terminal_power_w(source_v, r0_ohm, i_hi)) * n_cells
     p_min = max(p_min_c, terminal_power_w(source_v, r0_ohm, i_lo)) * n_cells
@@ -232,13 +255,13 @@ def limits_step(p, soc: float, source_v: float, r0_ohm: float, dt_s: float,
 def aux_load_w(p, inp, device_w: float) -> float:
     """HV load of the auxiliaries (eq 12) and the base load while on, plus the extra load
     of the step [W]."""
-    return ((aux_power_demand_w(device_w, p.dcdc_efficiency, p.lv_battery_efficiency)
-             + p.base_load_w) * inp.vehicle_on + inp.aux_extra_w)
+    return (
+        aux_power_demand_w(device_w, p.dcdc_efficiency, p.lv_battery_efficiency) + p.base_load_w
+    ) * inp.vehicle_on + inp.aux_extra_w
 
 
 @compiled
-def regen_to_friction(p, tb, row, p_el: float, p_allowed_w: float,
-                      speed_radps: float) -> float:
+def regen_to_friction(p, tb, row, p_el: float, p_allowed_w: float, speed_radps: float) -> float:
     """Scale regeneration so that its DC power (``p_el`` < 0) comes to ``p_allowed_w``;
     the friction brake takes the force shed. Updates the forces and the torque in
     ``row``; returns the drive efficiency at the new torque."""
@@ -246,8 +269,9 @@ def regen_to_friction(p, tb, row, p_el: float, p_allowed_w: float,
     moved = row.regen_force_n * (1.0 - scale)
     row.regen_force_n -= moved
     row.friction_force_n += moved
-    row.motor_torque_nm = -regen_motor_torque_nm(row.regen_force_n, p.wheel_radius_m,
-                                                 p.gear_ratio, p.gear_efficiency)
+    row.motor_torque_nm = -regen_motor_torque_nm(
+        row.regen_force_n, p.wheel_radius_m, p.gear_ratio, p.gear_efficiency
+    )
     return drive_efficiency(p, tb, row.motor_torque_nm, speed_radps)
 
 
@@ -274,16 +298,28 @@ def road_step(p, inp, speed_mps: float) -> tuple[float, float, float]:
     angle = grade_angle_rad(inp.grade_pct)
     f_grade = grade_resistance_n(p.mass_kg, p.gravity_mps2, angle)
     if p.coastdown:
-        f_aero = coastdown_aero_n(speed_mps, p.coastdown_c_n_per_mps2, inp.air_density_kgpm3,
-                                  p.coastdown_air_density_kgpm3)
-        f_roll = (coastdown_force_n(speed_mps, p.coastdown_a_n, p.coastdown_b_n_per_mps, 0.0)
-                  * inp.rolling_factor)
+        f_aero = coastdown_aero_n(
+            speed_mps,
+            p.coastdown_c_n_per_mps2,
+            inp.air_density_kgpm3,
+            p.coastdown_air_density_kgpm3,
+        )
+        f_roll = (
+            coastdown_force_n(speed_mps, p.coastdown_a_n, p.coastdown_b_n_per_mps, 0.0)
+            * inp.rolling_factor
+        )
     else:
-        crr = rolling_resistance_coefficient(speed_mps, p.rolling_base_coefficient,
-                                             p.rolling_speed_scale_mps)
+        crr = rolling_resistance_coefficient(
+            speed_mps, p.rolling_base_coefficient, p.rolling_speed_scale_mps
+        )
         f_roll = rolling_resistance_n(crr, p.mass_kg, p.gravity_mps2, angle) * inp.rolling_factor
-        f_aero = aerodynamic_drag_n(inp.air_density_kgpm3, p.frontal_area_m2, p.drag_coefficient,
-                                    speed_mps, p.wind_speed_mps)
+        f_aero = aerodynamic_drag_n(
+            inp.air_density_kgpm3,
+            p.frontal_area_m2,
+            p.drag_coefficient,
+            speed_mps,
+            p.wind_speed_mps,
+        )
     return f_aero, f_roll, f_grade
 
 
@@ -303,37 +339,59 @@ def advance(p, row, f_roll: float, dt_s: float) -> tuple[float, float, float, fl
         as they act over the step.
     """
     v = row.speed_mps
-    f_t = (tractive_force_n(row.motor_torque_nm, p.gear_ratio, p.gear_efficiency,
-                            p.wheel_radius_m) if row.motor_torque_nm > 0.0 else 0.0)
+    f_t = (
+        tractive_force_n(row.motor_torque_nm, p.gear_ratio, p.gear_efficiency, p.wheel_radius_m)
+        if row.motor_torque_nm > 0.0
+        else 0.0
+    )
     f_grade = row.grade_force_n
     if v <= 0.0 and f_t - f_grade <= f_roll:
         f_roll = max(f_t - f_grade, 0.0)
     f_fric = row.friction_force_n
-    accel = acceleration_mps2(f_t - row.regen_force_n - f_fric - row.aero_force_n - f_roll
-                              - f_grade, p.rotating_inertia_factor, p.mass_kg)
+    accel = acceleration_mps2(
+        f_t - row.regen_force_n - f_fric - row.aero_force_n - f_roll - f_grade,
+        p.rotating_inertia_factor,
+        p.mass_kg,
+    )
     v_next = v + accel * dt_s
     if v_next < 0.0:
         v_next = 0.0
         accel = -v / dt_s
-        f_fric = (f_t - row.regen_force_n - row.aero_force_n - f_roll - f_grade
-                  - inertia_resistance_n(p.rotating_inertia_factor, p.mass_kg, accel))
+        f_fric = (
+            f_t
+            - row.regen_force_n
+            - row.aero_force_n
+            - f_roll
+            - f_grade
+            - inertia_resistance_n(p.rotating_inertia_factor, p.mass_kg, accel)
+        )
     return accel, v_next, f_t, f_roll, f_fric
 
 
 @inlined
-def beyond_limits(torque_nm: float, p_el: float, p_aux: float, p_max: float,
-                  p_min: float) -> tuple[bool, bool]:
+def beyond_limits(
+    torque_nm: float, p_el: float, p_aux: float, p_max: float, p_min: float
+) -> tuple[bool, bool]:
     """Does traction ask more than the battery gives, or regeneration return more than it
     takes (a relative 1e-12 of slack for round-off)?"""
     over = torque_nm > 0.0 and p_el > 0.0 and p_el + p_aux > p_max * (1.0 + 1e-12)
-    under = (torque_nm < 0.0 and p_el < 0.0
-             and p_el + p_aux < p_min - 1e-12 * max(abs(p_min), 1.0))
+    under = torque_nm < 0.0 and p_el < 0.0 and p_el + p_aux < p_min - 1e-12 * max(abs(p_min), 1.0)
     return over, under
 
 
 @compiled
-def cut_back(p, tb, row, over: bool, attempt: int, p_el: float,
-             p_aux: float, p_max: float, p_min: float, speed_radps: float) -> float:
+def cut_back(
+    p,
+    tb,
+    row,
+    over: bool,
+    attempt: int,
+    p_el: float,
+    p_aux: float,
+    p_max: float,
+    p_min: float,
+    speed_radps: float,
+) -> float:
     """Bring the drive's power within the battery's limit: scale traction (or shed
     regeneration to the friction brake) for :data:`CUTBACK_TRIES` attempts, then drop it.
     Returns the drive efficiency at the new torque."""
@@ -354,16 +412,18 @@ def cut_back(p, tb, row, over: bool, attempt: int, p_el: float,
 @inlined
 def drive_at_mean_speed(p, tb, row, eta: float, speed_next_mps: float) -> tuple[float, float]:
     """The drive's shaft and DC power [W] over the step, at its mean speed."""
-    w_avg = motor_speed_radps(0.5 * (row.speed_mps + speed_next_mps), p.gear_ratio,
-                              p.wheel_radius_m)
+    w_avg = motor_speed_radps(
+        0.5 * (row.speed_mps + speed_next_mps), p.gear_ratio, p.wheel_radius_m
+    )
     p_mech = shaft_power_w(row.motor_torque_nm, w_avg)
     p_el = drive_power_w(p, tb, p_mech, eta, w_avg) if row.motor_torque_nm != 0.0 else 0.0
     return p_mech, p_el
 
 
 @compiled
-def solve_step(p, tb, row, eta: float, p_aux: float, p_max: float, p_min: float,
-               dt_s: float) -> tuple[float, float, float, bool]:
+def solve_step(
+    p, tb, row, eta: float, p_aux: float, p_max: float, p_min: float, dt_s: float
+) -> tuple[float, float, float, bool]:
     """The new speed, and the drive's power drawn over the step at its mean speed.
 
     If that power exceeds the battery's limit the torque is cut back (:func:`cut_back`)
@@ -401,8 +461,9 @@ def solve_step(p, tb, row, eta: float, p_aux: float, p_max: float, p_min: float,
 
 # ---- battery ----------------------------------------------------------------------------
 @compiled
-def battery_step(p, row, st, ocv_v: float, r0_ohm: float, r1_ohm: float, c1_f: float,
-                 dt_s: float) -> float:
+def battery_step(
+    p, row, st, ocv_v: float, r0_ohm: float, r1_ohm: float, c1_f: float, dt_s: float
+) -> float:
     """The cell current for the step's battery power (eq 17), the terminal voltage
     (eq 13), the RC state (eq 14), pack voltage and current (eq 15-16) and the SoC
     (eq 18, with the coulombic efficiency). Reads ``row.battery_power_w``; writes the
@@ -444,13 +505,15 @@ def account_step(p, tot, row, v_avg_mps: float, chemical_w: float, dt_s: float) 
     p_el = row.motor_elec_power_w
     tot.motor_inverter_losses_j += (p_el - p_mech) * dt_s
     if row.motor_torque_nm > 0.0:
-        tot.transmission_losses_j += (p_mech - wheel_power_traction_w(p_mech, p.gear_efficiency)
-                                      ) * dt_s
+        tot.transmission_losses_j += (
+            p_mech - wheel_power_traction_w(p_mech, p.gear_efficiency)
+        ) * dt_s
         tot.traction_j += p_el * dt_s
     elif row.motor_torque_nm < 0.0:
         wheel_w = row.regen_force_n * v_avg_mps
-        tot.transmission_losses_j += (wheel_w - motor_power_regen_w(wheel_w, p.gear_efficiency)
-                                      ) * dt_s
+        tot.transmission_losses_j += (
+            wheel_w - motor_power_regen_w(wheel_w, p.gear_efficiency)
+        ) * dt_s
         tot.regen_j -= p_el * dt_s
         tot.regen_wheel_j += row.regen_force_n * ds
     tot.auxiliaries_j += row.aux_power_w * dt_s

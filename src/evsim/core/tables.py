@@ -71,13 +71,18 @@ def interp_grid(values: np.ndarray, i: int, wx: float, j: int, wy: float) -> flo
     v10 = values[i + 1, j]
     v01 = values[i, j + 1]
     v11 = values[i + 1, j + 1]
-    return (v00 * (1.0 - wx) * (1.0 - wy) + v10 * wx * (1.0 - wy)
-            + v01 * (1.0 - wx) * wy + v11 * wx * wy)
+    return (
+        v00 * (1.0 - wx) * (1.0 - wy)
+        + v10 * wx * (1.0 - wy)
+        + v01 * (1.0 - wx) * wy
+        + v11 * wx * wy
+    )
 
 
 @njit(cache=True, _nrt=False)
-def interp2(x_grid: np.ndarray, y_grid: np.ndarray, values: np.ndarray, x: float,
-            y: float) -> float:
+def interp2(
+    x_grid: np.ndarray, y_grid: np.ndarray, values: np.ndarray, x: float, y: float
+) -> float:
     """Clamped bilinear interpolation of ``values[ix, iy]`` at ``(x, y)``."""
     i, wx = find_interval(x_grid, x)
     j, wy = find_interval(y_grid, y)
@@ -92,11 +97,16 @@ def check_grid(grid: np.ndarray, *, source: str, field: str) -> np.ndarray:
     if g.ndim != 1 or g.size < 2:
         raise EvsimInputError("a grid needs at least 2 breakpoints", source=source, field=field)
     if not np.all(np.isfinite(g)):
-        raise EvsimInputError("grid has a non-finite breakpoint", source=source, field=field,
-                              value=g[~np.isfinite(g)][0].item())
+        raise EvsimInputError(
+            "grid has a non-finite breakpoint",
+            source=source,
+            field=field,
+            value=g[~np.isfinite(g)][0].item(),
+        )
     d = np.diff(g)
     if np.any(d <= 0):
         k = int(np.argmax(d <= 0))
-        raise EvsimInputError("grid must be strictly increasing", source=source, field=field,
-                              value=g[k + 1].item())
+        raise EvsimInputError(
+            "grid must be strictly increasing", source=source, field=field, value=g[k + 1].item()
+        )
     return g

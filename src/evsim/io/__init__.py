@@ -70,8 +70,9 @@ def detect_format(path: str | Path) -> str:
     return _sniff(Path(path), read_bytes(path))
 
 
-def read_trip(path: str | Path, *, fmt: str | None = None,
-              phases: int | Iterable[int] | None = None) -> Trip:
+def read_trip(
+    path: str | Path, *, fmt: str | None = None, phases: int | Iterable[int] | None = None
+) -> Trip:
     """Read a measured trip in any supported format.
 
     Parameters
@@ -95,13 +96,18 @@ def read_trip(path: str | Path, *, fmt: str | None = None,
     """
     src = str(path)
     if fmt is not None and fmt not in FORMATS:
-        raise EvsimInputError(f"unknown format (known: {', '.join(FORMATS)})", source=src,
-                              field="fmt", value=fmt)
+        raise EvsimInputError(
+            f"unknown format (known: {', '.join(FORMATS)})", source=src, field="fmt", value=fmt
+        )
     raw = read_bytes(path)
     kind = fmt or _sniff(Path(path), raw)
     if phases is not None and kind != "anl_d3":
-        raise EvsimInputError(f"phases apply to D3 dynamometer tests only, not to a "
-                              f"'{kind}' file", source=src, field="phases", value=phases)
+        raise EvsimInputError(
+            f"phases apply to D3 dynamometer tests only, not to a '{kind}' file",
+            source=src,
+            field="phases",
+            value=phases,
+        )
     if kind == "tum":
         return parse_tum(raw, src)
     if kind == "anl_d3":

@@ -53,8 +53,9 @@ def read_bytes(path: str | Path) -> bytes:
         try:
             raw = gzip.decompress(raw)
         except (OSError, EOFError, zlib.error) as exc:
-            raise EvsimInputError(f"not a valid gzip file ({exc})", source=src,
-                                  field="gzip") from None
+            raise EvsimInputError(
+                f"not a valid gzip file ({exc})", source=src, field="gzip"
+            ) from None
     return raw
 
 
@@ -133,24 +134,34 @@ def read_table(text: str, src: str, sep: str) -> Table:
     for pos, col in enumerate(header):
         index.setdefault(norm_name(col), pos)
     try:
-        frame = pd.read_csv(io.StringIO(text), sep=sep, header=None, skiprows=h + 1,
-                            names=list(range(len(header))), skip_blank_lines=False,
-                            index_col=False, low_memory=False, keep_default_na=False,
-                            na_values=[""])
+        frame = pd.read_csv(
+            io.StringIO(text),
+            sep=sep,
+            header=None,
+            skiprows=h + 1,
+            names=list(range(len(header))),
+            skip_blank_lines=False,
+            index_col=False,
+            low_memory=False,
+            keep_default_na=False,
+            na_values=[""],
+        )
     except pd.errors.EmptyDataError:
         frame = pd.DataFrame(columns=list(range(len(header))))
     except (pd.errors.ParserError, ValueError) as exc:
         reason = str(exc).strip().splitlines()[-1]
-        raise EvsimInputError(f"cannot split the rows into the {len(header)} header columns: "
-                              f"{reason}", source=src) from None
+        raise EvsimInputError(
+            f"cannot split the rows into the {len(header)} header columns: {reason}", source=src
+        ) from None
     line_no = np.arange(len(frame)) + h + 2
     blank = frame.isna().all(axis=1).to_numpy()
     table = Table(src, header, index, frame, line_no)
     if blank.any():
         table.keep(~blank)
     if len(table.frame) == 0:
-        raise EvsimInputError("no data rows below the header", source=src,
-                              field=header[0].strip() if header else None)
+        raise EvsimInputError(
+            "no data rows below the header", source=src, field=header[0].strip() if header else None
+        )
     return table
 
 
@@ -178,8 +189,12 @@ def required_column(table: Table, pos: int) -> np.ndarray:
         i = int(np.argmax(bad))
         cell = raw.iloc[i]
         shown = "" if pd.isna(cell) else str(cell)
-        raise EvsimInputError(f"non-numeric or missing value in row {table.lines[i]}",
-                              source=table.source, field=table.name(pos), value=shown)
+        raise EvsimInputError(
+            f"non-numeric or missing value in row {table.lines[i]}",
+            source=table.source,
+            field=table.name(pos),
+            value=shown,
+        )
     return vals
 
 
@@ -189,9 +204,12 @@ def optional_column(table: Table, pos: int) -> np.ndarray:
     vals, text_bad = _as_float(raw)
     if text_bad.any():
         i = int(np.argmax(text_bad))
-        raise EvsimInputError(f"non-numeric value in row {table.lines[i]}",
-                              source=table.source, field=table.name(pos),
-                              value=str(raw.iloc[i]))
+        raise EvsimInputError(
+            f"non-numeric value in row {table.lines[i]}",
+            source=table.source,
+            field=table.name(pos),
+            value=str(raw.iloc[i]),
+        )
     vals[np.isinf(vals)] = np.nan
     return vals
 
@@ -232,8 +250,9 @@ def missing_column(table: Table, field: str) -> EvsimInputError:
     return EvsimInputError(f"missing column (found: {found})", source=table.source, field=field)
 
 
-def locate_columns(table: Table, columns: dict[str, tuple[str, ...]],
-                   required: dict[str, str]) -> dict[str, int | None]:
+def locate_columns(
+    table: Table, columns: dict[str, tuple[str, ...]], required: dict[str, str]
+) -> dict[str, int | None]:
     """Position of each column by its aliases; a ``required`` key (-> the name to report)
     that is not found raises :func:`missing_column`."""
     pos = {key: table.find(*aliases) for key, aliases in columns.items()}
@@ -243,29 +262,43 @@ def locate_columns(table: Table, columns: dict[str, tuple[str, ...]],
     return pos
 
 
-def check_time(time_s: np.ndarray, src: str, field: str, lines: Iterable[int], *,
-               allow_negative: bool = False) -> None:
+def check_time(
+    time_s: np.ndarray, src: str, field: str, lines: Iterable[int], *, allow_negative: bool = False
+) -> None:
     """Time must be >= 0 (unless ``allow_negative``) and strictly increasing; the
     message names the row."""
     line_no = np.asarray(list(lines) if not isinstance(lines, np.ndarray) else lines)
     if len(time_s) < 2:
-        raise EvsimInputError(f"need at least 2 rows, found {len(time_s)}", source=src,
-                              field=field)
+        raise EvsimInputError(f"need at least 2 rows, found {len(time_s)}", source=src, field=field)
     neg = time_s < 0.0
     if neg.any() and not allow_negative:
         i = int(np.argmax(neg))
-        raise EvsimInputError(f"time must not be negative (row {line_no[i]})", source=src,
-                              field=field, value=float(time_s[i]))
+        raise EvsimInputError(
+            f"time must not be negative (row {line_no[i]})",
+            source=src,
+            field=field,
+            value=float(time_s[i]),
+        )
     dt = np.diff(time_s)
     if np.any(dt <= 0.0):
         i = int(np.argmax(dt <= 0.0))
-        raise EvsimInputError(f"time must strictly increase (row {line_no[i + 1]}: "
-                              f"{time_s[i + 1]:g} after {time_s[i]:g})", source=src,
-                              field=field, value=float(time_s[i + 1]))
+        raise EvsimInputError(
+            f"time must strictly increase (row {line_no[i + 1]}: "
+            f"{time_s[i + 1]:g} after {time_s[i]:g})",
+            source=src,
+            field=field,
+            value=float(time_s[i + 1]),
+        )
 
 
-def check_speed(speed: np.ndarray, src: str, field: str, lines: np.ndarray,
-                to_mps: float, noise_mps: float = 0.0) -> tuple[np.ndarray, int]:
+def check_speed(
+    speed: np.ndarray,
+    src: str,
+    field: str,
+    lines: np.ndarray,
+    to_mps: float,
+    noise_mps: float = 0.0,
+) -> tuple[np.ndarray, int]:
     """Speed in m/s from a column in its own unit; negatives within ``noise_mps`` read as 0.
 
     Returns ``(speed_mps, n_zeroed)``.
@@ -274,8 +307,12 @@ def check_speed(speed: np.ndarray, src: str, field: str, lines: np.ndarray,
     neg = v < -noise_mps
     if neg.any():
         i = int(np.argmax(neg))
-        raise EvsimInputError(f"speed must not be negative (row {lines[i]})", source=src,
-                              field=field, value=float(speed[i]))
+        raise EvsimInputError(
+            f"speed must not be negative (row {lines[i]})",
+            source=src,
+            field=field,
+            value=float(speed[i]),
+        )
     small = v < 0.0
     n = int(small.sum())
     if n:
@@ -283,14 +320,19 @@ def check_speed(speed: np.ndarray, src: str, field: str, lines: np.ndarray,
     return v, n
 
 
-def check_range(values: np.ndarray, lo: float, hi: float, src: str, field: str,
-                lines: np.ndarray, what: str) -> None:
+def check_range(
+    values: np.ndarray, lo: float, hi: float, src: str, field: str, lines: np.ndarray, what: str
+) -> None:
     """Every value within [lo, hi], else an error naming the first row outside."""
     out = (values < lo) | (values > hi)
     if out.any():
         i = int(np.argmax(out))
-        raise EvsimInputError(f"{what} outside [{lo:g}, {hi:g}] (row {lines[i]})",
-                              source=src, field=field, value=float(values[i]))
+        raise EvsimInputError(
+            f"{what} outside [{lo:g}, {hi:g}] (row {lines[i]})",
+            source=src,
+            field=field,
+            value=float(values[i]),
+        )
 
 
 def implausible_to_nan(values: np.ndarray, lo: float, hi: float) -> tuple[np.ndarray, int]:
@@ -302,8 +344,9 @@ def implausible_to_nan(values: np.ndarray, lo: float, hi: float) -> tuple[np.nda
     return values, n
 
 
-def linear_runs(time_s: np.ndarray, values: np.ndarray, min_s: float,
-                resolution: float) -> list[tuple[float, float]]:
+def linear_runs(
+    time_s: np.ndarray, values: np.ndarray, min_s: float, resolution: float
+) -> list[tuple[float, float]]:
     """Intervals [s] where ``values`` ramps exactly linearly (to within its print
     ``resolution``) and not flat, for at least ``min_s``: a gap in the recording that was
     filled by linear interpolation.

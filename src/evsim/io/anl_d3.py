@@ -72,9 +72,11 @@ from ._common import (
 )
 from .trip import Trip
 
-ATTRIBUTION = ("This data is from the Downloadable Dynamometer Database and was generated at the "
-               "Advanced Powertrain Research Facility (APRF) at Argonne National Laboratory "
-               "under the funding and guidance of the U.S. Department of Energy.")
+ATTRIBUTION = (
+    "This data is from the Downloadable Dynamometer Database and was generated at the "
+    "Advanced Powertrain Research Facility (APRF) at Argonne National Laboratory "
+    "under the funding and guidance of the U.S. Department of Energy."
+)
 
 #: Normalised header names of the channels used.
 COLUMNS: dict[str, tuple[str, ...]] = {
@@ -139,28 +141,32 @@ def _phase_list(phases: int | Iterable[int], src: str, field: str) -> list[int]:
     try:
         items = list(items)  # type: ignore[arg-type]
     except TypeError:
-        raise EvsimInputError("phases must be an int or a list of ints", source=src,
-                              field=field, value=phases) from None
+        raise EvsimInputError(
+            "phases must be an int or a list of ints", source=src, field=field, value=phases
+        ) from None
     out = []
     for p in items:
-        if isinstance(p, bool) or not isinstance(p, int | np.integer | float) or (
-                isinstance(p, float) and not p.is_integer()):
-            raise EvsimInputError("phases must be whole numbers", source=src, field=field,
-                                  value=p)
+        if (
+            isinstance(p, bool)
+            or not isinstance(p, int | np.integer | float)
+            or (isinstance(p, float) and not p.is_integer())
+        ):
+            raise EvsimInputError("phases must be whole numbers", source=src, field=field, value=p)
         out.append(int(p))
     if not out:
         raise EvsimInputError("no phase given", source=src, field=field, value=phases)
     return sorted(set(out))
 
 
-def parse_anl_d3(raw: bytes, src: str, *,
-                 phases: int | Iterable[int] | None = None) -> Trip:
+def parse_anl_d3(raw: bytes, src: str, *, phases: int | Iterable[int] | None = None) -> Trip:
     """:func:`read_anl_d3` on the file's (gunzipped) bytes; ``src`` is its path."""
     table = read_table(decode_text(raw), src, "\t")
     pos = locate_columns(table, COLUMNS, {"time": "Time[sec]", "speed": "Dyno_Speed[mph]"})
-    meta: dict[str, Any] = {"columns": [h.strip() for h in table.header],
-                            "attribution": ATTRIBUTION,
-                            "dropped_duplicate_rows": drop_duplicate_rows(table)}
+    meta: dict[str, Any] = {
+        "columns": [h.strip() for h in table.header],
+        "attribution": ATTRIBUTION,
+        "dropped_duplicate_rows": drop_duplicate_rows(table),
+    }
     t_name = table.name(pos["time"])
     t_all = required_column(table, pos["time"])
     check_time(t_all, src, t_name, table.lines, allow_negative=True)  # the log starts at -10 s
@@ -169,8 +175,12 @@ def parse_anl_d3(raw: bytes, src: str, *,
     kept = t_all >= 0.0
     meta["dropped_pre_test_rows"] = int((~kept).sum())
     if not kept.any():
-        raise EvsimInputError("no rows at time >= 0 (the test itself)", source=src,
-                              field=t_name, value=float(t_all[-1]))
+        raise EvsimInputError(
+            "no rows at time >= 0 (the test itself)",
+            source=src,
+            field=t_name,
+            value=float(t_all[-1]),
+        )
 
     phase_field = table.name(pos["phase"]) if pos["phase"] is not None else "Phase_#"
     assigned = None
@@ -178,27 +188,41 @@ def parse_anl_d3(raw: bytes, src: str, *,
         raw_phase = required_column(table, pos["phase"])
         if np.any(raw_phase < 0.0):
             i = int(np.argmax(raw_phase < 0.0))
-            raise EvsimInputError(f"negative phase number (row {table.lines[i]})",
-                                  source=src, field=phase_field, value=float(raw_phase[i]))
+            raise EvsimInputError(
+                f"negative phase number (row {table.lines[i]})",
+                source=src,
+                field=phase_field,
+                value=float(raw_phase[i]),
+            )
         assigned = assign_phases(raw_phase)
         present = sorted({int(p) for p in assigned[kept]} - {0})
         meta["phases_present"] = present
-        meta["phase_spans_s"] = {p: (float(t_all[kept & (assigned == p)][0]),
-                                     float(t_all[kept & (assigned == p)][-1])) for p in present}
+        meta["phase_spans_s"] = {
+            p: (float(t_all[kept & (assigned == p)][0]), float(t_all[kept & (assigned == p)][-1]))
+            for p in present
+        }
 
     if phases is None:
         mask = kept
         meta["phases"] = None
     else:
         if assigned is None:
-            raise EvsimInputError("phases given but the file has no phase column",
-                                  source=src, field="Phase_#", value=phases)
+            raise EvsimInputError(
+                "phases given but the file has no phase column",
+                source=src,
+                field="Phase_#",
+                value=phases,
+            )
         wanted = _phase_list(phases, src, phase_field)
         unknown = [p for p in wanted if p not in meta["phases_present"]]
         if unknown:
             listed = ", ".join(str(p) for p in meta["phases_present"]) or "none"
-            raise EvsimInputError(f"unknown phase {unknown[0]}; phases in the file: {listed}",
-                                  source=src, field=phase_field, value=unknown[0])
+            raise EvsimInputError(
+                f"unknown phase {unknown[0]}; phases in the file: {listed}",
+                source=src,
+                field=phase_field,
+                value=unknown[0],
+            )
         mask = kept & np.isin(assigned, wanted)
         meta["phases"] = wanted
 
@@ -216,13 +240,17 @@ def parse_anl_d3(raw: bytes, src: str, *,
     meta["joined_blocks"] = int(breaks.size + 1)
     table.keep(mask)
 
-    v, n_zero = check_speed(required_column(table, pos["speed"]), src,
-                            table.name(pos["speed"]), table.lines, MPH_TO_MPS,
-                            SPEED_NOISE_MPS)
+    v, n_zero = check_speed(
+        required_column(table, pos["speed"]),
+        src,
+        table.name(pos["speed"]),
+        table.lines,
+        MPH_TO_MPS,
+        SPEED_NOISE_MPS,
+    )
     meta["speed_noise_zeroed"] = n_zero
     if len(t) < 2:
-        raise EvsimInputError(f"need at least 2 rows, found {len(t)}", source=src,
-                              field=t_name)
+        raise EvsimInputError(f"need at least 2 rows, found {len(t)}", source=src, field=t_name)
 
     filled: dict[str, int] = {}
     ch: dict[str, np.ndarray | None] = {}
@@ -240,18 +268,31 @@ def parse_anl_d3(raw: bytes, src: str, *,
     power = None
     if ch["current"] is not None and ch["voltage"] is not None:
         power = ch["current"] * ch["voltage"]
-        meta["battery_power_sign"] = (f"{table.name(pos['current'])} * "
-                                      f"{table.name(pos['voltage'])}: D3 current is positive "
-                                      "when discharging; positive = discharge here")
+        meta["battery_power_sign"] = (
+            f"{table.name(pos['current'])} * "
+            f"{table.name(pos['voltage'])}: D3 current is positive "
+            "when discharging; positive = discharge here"
+        )
     if ch["ambient"] is not None:
-        meta["test_cell_temp_c"] = {"mean": float(np.mean(ch["ambient"])),
-                                    "min": float(np.min(ch["ambient"])),
-                                    "max": float(np.max(ch["ambient"]))}
+        meta["test_cell_temp_c"] = {
+            "mean": float(np.mean(ch["ambient"])),
+            "min": float(np.min(ch["ambient"])),
+            "max": float(np.max(ch["ambient"])),
+        }
     meta["grade"] = "not recorded: a test grade is applied by the dyno as road load"
     name = trip_name(src)
     if name.lower().endswith(" test data"):
         name = name[: -len(" test data")].strip()
     soc = ch["soc"] / 100.0 if ch["soc"] is not None else None
-    return Trip(name=name, source=src, format="anl_d3", time_s=t, speed_mps=v,
-                ambient_c=ch["ambient"], battery_power_w=power, soc=soc,
-                battery_temp_c=ch["battery_temp"], meta=meta)
+    return Trip(
+        name=name,
+        source=src,
+        format="anl_d3",
+        time_s=t,
+        speed_mps=v,
+        ambient_c=ch["ambient"],
+        battery_power_w=power,
+        soc=soc,
+        battery_temp_c=ch["battery_temp"],
+        meta=meta,
+    )

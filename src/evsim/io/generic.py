@@ -102,11 +102,17 @@ def parse_generic_csv(raw: bytes, src: str) -> Trip:
         raise EvsimInputError(f"missing column (found: {found})", source=src, field="time_s")
     speed_cols = [c for c in SPEED_COLUMNS if c in cols]
     if not speed_cols:
-        raise EvsimInputError(f"missing speed column: need one of {', '.join(SPEED_COLUMNS)} "
-                              f"(found: {found})", source=src, field="speed")
+        raise EvsimInputError(
+            f"missing speed column: need one of {', '.join(SPEED_COLUMNS)} (found: {found})",
+            source=src,
+            field="speed",
+        )
     if len(speed_cols) > 1:
-        raise EvsimInputError(f"several speed columns ({', '.join(speed_cols)}): keep one",
-                              source=src, field=speed_cols[1])
+        raise EvsimInputError(
+            f"several speed columns ({', '.join(speed_cols)}): keep one",
+            source=src,
+            field=speed_cols[1],
+        )
     meta: dict[str, Any] = {"columns": [h.strip() for h in table.header]}
     lines = table.lines
     t = required_column(table, cols["time_s"])
@@ -114,8 +120,9 @@ def parse_generic_csv(raw: bytes, src: str) -> Trip:
     meta["time_offset_s"] = float(t[0])
     t = t - t[0]
     sc = speed_cols[0]
-    v, _ = check_speed(required_column(table, cols[sc]), src, table.name(cols[sc]), lines,
-                       SPEED_COLUMNS[sc])
+    v, _ = check_speed(
+        required_column(table, cols[sc]), src, table.name(cols[sc]), lines, SPEED_COLUMNS[sc]
+    )
     meta["speed_column"] = sc
 
     vals: dict[str, np.ndarray | None] = {}
@@ -126,8 +133,9 @@ def parse_generic_csv(raw: bytes, src: str) -> Trip:
         x = required_column(table, cols[name])
         check_range(x, lo, hi, src, table.name(cols[name]), lines, "value")
         vals[name] = x
-    meta["ignored_columns"] = [h.strip() for h in table.header
-                               if h.strip().lower() not in ("time_s", sc, *RANGES)]
+    meta["ignored_columns"] = [
+        h.strip() for h in table.header if h.strip().lower() not in ("time_s", sc, *RANGES)
+    ]
 
     power = vals["battery_power_w"]
     if power is not None:
@@ -136,15 +144,28 @@ def parse_generic_csv(raw: bytes, src: str) -> Trip:
         volt, amp = vals["battery_voltage_v"], vals["battery_current_a"]
         if (volt is None) != (amp is None):
             missing = "battery_current_a" if amp is None else "battery_voltage_v"
-            raise EvsimInputError("battery power from V*I needs both battery_voltage_v and "
-                                  "battery_current_a", source=src, field=missing)
+            raise EvsimInputError(
+                "battery power from V*I needs both battery_voltage_v and battery_current_a",
+                source=src,
+                field=missing,
+            )
         if volt is not None and amp is not None:
             power = volt * amp
             meta["battery_power_from"] = "battery_voltage_v * battery_current_a"
     if power is not None:
         meta["battery_power_sign"] = "positive = discharge (as in the file)"
-    return Trip(name=trip_name(src), source=src, format="generic", time_s=t, speed_mps=v,
-                elevation_m=vals["elevation_m"], grade_pct=vals["grade_pct"],
-                aux_power_w=vals["aux_power_w"], ambient_c=vals["ambient_c"],
-                battery_power_w=power, soc=vals["soc"], battery_temp_c=vals["battery_temp_c"],
-                meta=meta)
+    return Trip(
+        name=trip_name(src),
+        source=src,
+        format="generic",
+        time_s=t,
+        speed_mps=v,
+        elevation_m=vals["elevation_m"],
+        grade_pct=vals["grade_pct"],
+        aux_power_w=vals["aux_power_w"],
+        ambient_c=vals["ambient_c"],
+        battery_power_w=power,
+        soc=vals["soc"],
+        battery_temp_c=vals["battery_temp_c"],
+        meta=meta,
+    )

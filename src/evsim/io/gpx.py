@@ -93,8 +93,9 @@ def _number(text: str | None, src: str, field: str, k: int, lo: float, hi: float
     except ValueError:
         x = math.nan
     if not (math.isfinite(x) and lo <= x <= hi):
-        raise EvsimInputError(f"trkpt {k}: not a number in [{lo:g}, {hi:g}]", source=src,
-                              field=field, value=text)
+        raise EvsimInputError(
+            f"trkpt {k}: not a number in [{lo:g}, {hi:g}]", source=src, field=field, value=text
+        )
     return x
 
 
@@ -102,15 +103,17 @@ def _time(text: str, src: str, k: int) -> float:
     try:
         when = datetime.fromisoformat(text)
     except ValueError:
-        raise EvsimInputError(f"trkpt {k}: not an ISO 8601 time", source=src, field="time",
-                              value=text) from None
+        raise EvsimInputError(
+            f"trkpt {k}: not an ISO 8601 time", source=src, field="time", value=text
+        ) from None
     if when.tzinfo is None:
         when = when.replace(tzinfo=UTC)
     return when.timestamp()
 
 
-def haversine_m(lat1: np.ndarray, lon1: np.ndarray, lat2: np.ndarray,
-                lon2: np.ndarray) -> np.ndarray:
+def haversine_m(
+    lat1: np.ndarray, lon1: np.ndarray, lat2: np.ndarray, lon2: np.ndarray
+) -> np.ndarray:
     """Great-circle distance [m] between points given in degrees."""
     p1, p2 = np.radians(lat1), np.radians(lat2)
     dp = p2 - p1
@@ -128,8 +131,9 @@ def parse_gpx(raw: bytes, src: str) -> Trip:
     except ET.ParseError as exc:
         raise EvsimInputError(f"not well-formed XML ({exc})", source=src, field="gpx") from None
     if _local(root.tag) != "gpx":
-        raise EvsimInputError("the root element is not <gpx>", source=src, field="gpx",
-                              value=_local(root.tag))
+        raise EvsimInputError(
+            "the root element is not <gpx>", source=src, field="gpx", value=_local(root.tag)
+        )
     ns = root.tag[1:].split("}", 1)[0] if root.tag.startswith("{") else ""
     meta: dict[str, Any] = {"gpx_version": root.get("version"), "namespace": ns}
     if ns and ns not in GPX_NAMESPACES:
@@ -155,22 +159,26 @@ def parse_gpx(raw: bytes, src: str) -> Trip:
         rows.append((t, lat, lon, ele, spd, k))
     meta["dropped_untimed"] = untimed
     if len(rows) < 2:
-        raise EvsimInputError(f"need at least 2 track points with <time>, found {len(rows)}",
-                              source=src, field="time")
+        raise EvsimInputError(
+            f"need at least 2 track points with <time>, found {len(rows)}", source=src, field="time"
+        )
     arr = np.array([r[:5] for r in rows])
     ks = [r[5] for r in rows]
     dt = np.diff(arr[:, 0])
     if np.any(dt < 0.0):
         i = int(np.argmax(dt < 0.0)) + 1
-        raise EvsimInputError(f"trkpt {ks[i]}: time goes back", source=src, field="time",
-                              value=datetime.fromtimestamp(arr[i, 0], UTC).isoformat())
+        raise EvsimInputError(
+            f"trkpt {ks[i]}: time goes back",
+            source=src,
+            field="time",
+            value=datetime.fromtimestamp(arr[i, 0], UTC).isoformat(),
+        )
     # merge equal time stamps
     group = np.concatenate([[0], np.cumsum(dt > 0.0)])
     n = int(group[-1]) + 1
     meta["merged_duplicate_times"] = len(rows) - n
     if n < 2:
-        raise EvsimInputError("all timed track points share one time", source=src,
-                              field="time")
+        raise EvsimInputError("all timed track points share one time", source=src, field="time")
     t_abs = arr[np.concatenate([[0], np.flatnonzero(dt > 0.0) + 1]), 0]
 
     def merged(col: int) -> np.ndarray:
@@ -205,5 +213,12 @@ def parse_gpx(raw: bytes, src: str) -> Trip:
     if ok.any():
         elevation = ele if ok.all() else np.interp(t, t[ok], ele[ok])
         meta["elevation_filled"] = int((~ok).sum())
-    return Trip(name=trip_name(src), source=src, format="gpx", time_s=t, speed_mps=speed,
-                elevation_m=elevation, meta=meta)
+    return Trip(
+        name=trip_name(src),
+        source=src,
+        format="gpx",
+        time_s=t,
+        speed_mps=speed,
+        elevation_m=elevation,
+        meta=meta,
+    )

@@ -85,9 +85,14 @@ def _check(name: str, arr: ArrayLike, n: int | None) -> np.ndarray:
     return x
 
 
-def grade_from_elevation(time_s: ArrayLike, speed_mps: ArrayLike, elevation_m: ArrayLike, *,
-                         window_m: float = DEFAULT_WINDOW_M,
-                         max_grade_pct: float | None = MAX_GRADE_PCT) -> np.ndarray:
+def grade_from_elevation(
+    time_s: ArrayLike,
+    speed_mps: ArrayLike,
+    elevation_m: ArrayLike,
+    *,
+    window_m: float = DEFAULT_WINDOW_M,
+    max_grade_pct: float | None = MAX_GRADE_PCT,
+) -> np.ndarray:
     """Road grade at each point from elevation, smoothed over distance.
 
     See the module docstring for the method.
@@ -124,16 +129,17 @@ def grade_from_elevation(time_s: ArrayLike, speed_mps: ArrayLike, elevation_m: A
     v = _check("speed_mps", speed_mps, n)
     z = _check("elevation_m", elevation_m, n)
     if not (np.isfinite(window_m) and window_m > 0.0):
-        raise EvsimInputError("must be a positive distance [m]", field="window_m",
-                              value=window_m)
+        raise EvsimInputError("must be a positive distance [m]", field="window_m", value=window_m)
     if np.any(np.diff(t) <= 0.0):
         i = int(np.argmax(np.diff(t) <= 0.0))
-        raise EvsimInputError(f"must strictly increase (index {i + 1})", field="time_s",
-                              value=float(t[i + 1]))
+        raise EvsimInputError(
+            f"must strictly increase (index {i + 1})", field="time_s", value=float(t[i + 1])
+        )
     if np.any(v < 0.0):
         i = int(np.argmax(v < 0.0))
-        raise EvsimInputError(f"must not be negative (index {i})", field="speed_mps",
-                              value=float(v[i]))
+        raise EvsimInputError(
+            f"must not be negative (index {i})", field="speed_mps", value=float(v[i])
+        )
 
     s = _distance_m(t, v)
     total = float(s[-1])

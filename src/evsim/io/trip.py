@@ -25,8 +25,15 @@ from .grade import DEFAULT_WINDOW_M, grade_from_elevation
 #: Formats a trip can come from (``Trip.format``).
 FORMATS: tuple[str, ...] = ("tum", "anl_d3", "gpx", "generic")
 
-_OPTIONAL = ("elevation_m", "grade_pct", "aux_power_w", "ambient_c", "battery_power_w", "soc",
-             "battery_temp_c")
+_OPTIONAL = (
+    "elevation_m",
+    "grade_pct",
+    "aux_power_w",
+    "ambient_c",
+    "battery_power_w",
+    "soc",
+    "battery_temp_c",
+)
 
 
 #: A standstill is taken as the vehicle parked and switched off when the measured
@@ -38,8 +45,9 @@ PARKED_MAX_POWER_W = 50.0
 PARKED_MIN_S = 60.0
 
 
-def parked_mask(time_s: np.ndarray, speed_mps: np.ndarray,
-                battery_power_w: np.ndarray | None) -> np.ndarray | None:
+def parked_mask(
+    time_s: np.ndarray, speed_mps: np.ndarray, battery_power_w: np.ndarray | None
+) -> np.ndarray | None:
     """Where a measured drive stands parked with the vehicle switched off.
 
     A soak between dynamometer test phases (the vehicle keyed off) draws next to
@@ -56,7 +64,7 @@ def parked_mask(time_s: np.ndarray, speed_mps: np.ndarray,
     mask = np.zeros(time_s.size)
     for a, b in zip(starts, ends, strict=True):
         if time_s[b] - time_s[a] >= PARKED_MIN_S:
-            mask[a:b + 1] = 1.0
+            mask[a : b + 1] = 1.0
     return mask if mask.any() else None
 
 
@@ -115,25 +123,32 @@ class Trip:
     def __post_init__(self) -> None:
         src = self.source or self.name
         if self.format not in FORMATS:
-            raise EvsimInputError(f"unknown trip format (known: {', '.join(FORMATS)})",
-                                  source=src, field="format", value=self.format)
+            raise EvsimInputError(
+                f"unknown trip format (known: {', '.join(FORMATS)})",
+                source=src,
+                field="format",
+                value=self.format,
+            )
         t = self._array("time_s", self.time_s, None)
         n = len(t)
         if n < 2:
-            raise EvsimInputError(f"need at least 2 points, got {n}", source=src,
-                                  field="time_s")
+            raise EvsimInputError(f"need at least 2 points, got {n}", source=src, field="time_s")
         if t[0] != 0.0:
-            raise EvsimInputError("must start at 0", source=src, field="time_s",
-                                  value=float(t[0]))
+            raise EvsimInputError("must start at 0", source=src, field="time_s", value=float(t[0]))
         if np.any(np.diff(t) <= 0.0):
             i = int(np.argmax(np.diff(t) <= 0.0)) + 1
-            raise EvsimInputError(f"must strictly increase (index {i})", source=src,
-                                  field="time_s", value=float(t[i]))
+            raise EvsimInputError(
+                f"must strictly increase (index {i})", source=src, field="time_s", value=float(t[i])
+            )
         v = self._array("speed_mps", self.speed_mps, n)
         if np.any(v < 0.0):
             i = int(np.argmax(v < 0.0))
-            raise EvsimInputError(f"must not be negative (index {i})", source=src,
-                                  field="speed_mps", value=float(v[i]))
+            raise EvsimInputError(
+                f"must not be negative (index {i})",
+                source=src,
+                field="speed_mps",
+                value=float(v[i]),
+            )
         object.__setattr__(self, "time_s", t)
         object.__setattr__(self, "speed_mps", v)
         for name in _OPTIONAL:
@@ -147,20 +162,22 @@ class Trip:
         if x.ndim != 1:
             raise EvsimInputError("must be one-dimensional", source=src, field=name)
         if n is not None and len(x) != n:
-            raise EvsimInputError(f"has {len(x)} points, time_s has {n}", source=src,
-                                  field=name)
+            raise EvsimInputError(f"has {len(x)} points, time_s has {n}", source=src, field=name)
         if not np.all(np.isfinite(x)):
             i = int(np.argmax(~np.isfinite(x)))
-            raise EvsimInputError(f"non-finite value at index {i}", source=src, field=name,
-                                  value=float(x[i]))
+            raise EvsimInputError(
+                f"non-finite value at index {i}", source=src, field=name, value=float(x[i])
+            )
         x.flags.writeable = False
         return x
 
     def __repr__(self) -> str:
         present = [n for n in _OPTIONAL if getattr(self, n) is not None]
-        return (f"Trip(name={self.name!r}, format={self.format!r}, points={len(self.time_s)}, "
-                f"duration_s={self.duration_s:.1f}, distance_km={self.distance_km:.3f}, "
-                f"channels={present})")
+        return (
+            f"Trip(name={self.name!r}, format={self.format!r}, points={len(self.time_s)}, "
+            f"duration_s={self.duration_s:.1f}, distance_km={self.distance_km:.3f}, "
+            f"channels={present})"
+        )
 
     @property
     def duration_s(self) -> float:
@@ -195,8 +212,9 @@ class Trip:
         if self.grade_pct is not None:
             return self.grade_pct
         if self.elevation_m is not None:
-            return grade_from_elevation(self.time_s, self.speed_mps, self.elevation_m,
-                                        window_m=window_m)
+            return grade_from_elevation(
+                self.time_s, self.speed_mps, self.elevation_m, window_m=window_m
+            )
         return None
 
     def to_cycle(self, grade_window_m: float = DEFAULT_WINDOW_M) -> Cycle:
@@ -217,6 +235,7 @@ class Trip:
             intervals where the measured battery power shows the vehicle parked and
             switched off (:func:`parked_mask`). The arrays are copies.
         """
+
         def _copy(x: np.ndarray | None) -> np.ndarray | None:
             return None if x is None else np.array(x, dtype=np.float64)
 
@@ -224,10 +243,17 @@ class Trip:
         title = f"measured trip {self.name} ({self.format})"
         if self.meta.get("phases"):
             title += f", phases {', '.join(str(p) for p in self.meta['phases'])}"
-        return Cycle(name=self.name, time_s=_copy(self.time_s), speed_mps=_copy(self.speed_mps),
-                     grade_pct=_copy(grade), source=self.source, title=title,
-                     aux_power_w=_copy(self.aux_power_w), ambient_c=_copy(self.ambient_c),
-                     dynamometer=self.format == "anl_d3",
-                     aux_is_climate=bool(self.meta.get("aux_is_climate", False)),
-                     battery_temp_c=_copy(self.battery_temp_c),
-                     parked=parked_mask(self.time_s, self.speed_mps, self.battery_power_w))
+        return Cycle(
+            name=self.name,
+            time_s=_copy(self.time_s),
+            speed_mps=_copy(self.speed_mps),
+            grade_pct=_copy(grade),
+            source=self.source,
+            title=title,
+            aux_power_w=_copy(self.aux_power_w),
+            ambient_c=_copy(self.ambient_c),
+            dynamometer=self.format == "anl_d3",
+            aux_is_climate=bool(self.meta.get("aux_is_climate", False)),
+            battery_temp_c=_copy(self.battery_temp_c),
+            parked=parked_mask(self.time_s, self.speed_mps, self.battery_power_w),
+        )

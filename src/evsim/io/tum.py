@@ -179,8 +179,12 @@ def _warn(meta: dict[str, Any], message: str) -> None:
 def parse_tum(raw: bytes, src: str, *, heating: str = "auto") -> Trip:
     """:func:`read_tum` on the file's (gunzipped) bytes; ``src`` is its path."""
     if heating not in (*HEATING_CHANNELS, "auto", "none"):
-        raise EvsimInputError("unknown heating channel (auto, can, lin, requested, none)",
-                              source=src, field="heating", value=heating)
+        raise EvsimInputError(
+            "unknown heating channel (auto, can, lin, requested, none)",
+            source=src,
+            field="heating",
+            value=heating,
+        )
     table = read_table(decode_text(raw), src, ";")
     pos = locate_columns(table, COLUMNS, {"time": "Time [s]", "speed": "Velocity [km/h]"})
     meta: dict[str, Any] = {
@@ -192,8 +196,9 @@ def parse_tum(raw: bytes, src: str, *, heating: str = "auto") -> Trip:
     check_time(t, src, t_name, table.lines)
     meta["time_offset_s"] = float(t[0])
     t = t - t[0]
-    v, n_zero = check_speed(required_column(table, pos["speed"]), src, v_name, table.lines,
-                            KMH_TO_MPS, SPEED_NOISE_MPS)
+    v, n_zero = check_speed(
+        required_column(table, pos["speed"]), src, v_name, table.lines, KMH_TO_MPS, SPEED_NOISE_MPS
+    )
     meta["speed_noise_zeroed"] = n_zero
 
     filled: dict[str, int] = {}
@@ -225,9 +230,11 @@ def parse_tum(raw: bytes, src: str, *, heating: str = "auto") -> Trip:
     battery_power = None
     if channels["voltage"] is not None and channels["current"] is not None:
         battery_power = -channels["voltage"] * channels["current"]
-        meta["battery_power_sign"] = (f"-({table.name(pos['voltage'])} * "
-                                      f"{table.name(pos['current'])}): the file's current is "
-                                      "negative when discharging; positive = discharge here")
+        meta["battery_power_sign"] = (
+            f"-({table.name(pos['voltage'])} * "
+            f"{table.name(pos['current'])}): the file's current is "
+            "negative when discharging; positive = discharge here"
+        )
 
     aux = _hvac(table, pos, channels, t, v, battery_power, heating, meta)
 
@@ -239,18 +246,31 @@ def parse_tum(raw: bytes, src: str, *, heating: str = "auto") -> Trip:
     meta["suspect_intervals_s"] = gaps
     if gaps:
         spans = ", ".join(f"{a:.1f}-{b:.1f} s" for a, b in gaps)
-        _warn(meta, f"{src}: the recording ramps linearly over {spans}: a gap in the log "
-                    "filled by interpolation; speed, distance and energy there are not measured")
+        _warn(
+            meta,
+            f"{src}: the recording ramps linearly over {spans}: a gap in the log "
+            "filled by interpolation; speed, distance and energy there are not measured",
+        )
 
     _overview(Path(src), name, meta)
     # The extra load is the climate system's (heater + compressor): a climate model
     # replaces it rather than adds to it (evsim.studies.validation.simulate_trip).
     meta["aux_is_climate"] = aux is not None
     soc = channels["soc"] / 100.0 if channels["soc"] is not None else None
-    return Trip(name=name, source=src, format="tum", time_s=t, speed_mps=v,
-                elevation_m=channels["elevation"], aux_power_w=aux,
-                ambient_c=channels["ambient"], battery_power_w=battery_power, soc=soc,
-                battery_temp_c=channels["battery_temp"], meta=meta)
+    return Trip(
+        name=name,
+        source=src,
+        format="tum",
+        time_s=t,
+        speed_mps=v,
+        elevation_m=channels["elevation"],
+        aux_power_w=aux,
+        ambient_c=channels["ambient"],
+        battery_power_w=battery_power,
+        soc=soc,
+        battery_temp_c=channels["battery_temp"],
+        meta=meta,
+    )
 
 
 def _standstill(t: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -261,9 +281,16 @@ def _standstill(t: np.ndarray, v: np.ndarray) -> np.ndarray:
     return (moving[hi] - moving[lo]) == 0
 
 
-def _hvac(table: Table, pos: dict[str, int | None], channels: dict[str, np.ndarray | None],
-          t: np.ndarray, v: np.ndarray, battery_power: np.ndarray | None, heating: str,
-          meta: dict[str, Any]) -> np.ndarray | None:
+def _hvac(
+    table: Table,
+    pos: dict[str, int | None],
+    channels: dict[str, np.ndarray | None],
+    t: np.ndarray,
+    v: np.ndarray,
+    battery_power: np.ndarray | None,
+    heating: str,
+    meta: dict[str, Any],
+) -> np.ndarray | None:
     """aux_power_w [W] = heating + air con, the heating channel chosen per ``heating``."""
     src = table.source
     aircon = channels["aircon"] * 1000.0 if channels["aircon"] is not None else None
@@ -277,18 +304,27 @@ def _hvac(table: Table, pos: dict[str, int | None], channels: dict[str, np.ndarr
     if heating in HEATING_CHANNELS:
         key = HEATING_CHANNELS[heating][0]
         if heating not in options:
-            field = {"can": "Heating Power CAN [kW]", "lin": "Heating Power LIN [W]",
-                     "requested": "Requested Heating Power [W]"}[heating]
-            raise missing_column(table, field) if pos[key] is None else EvsimInputError(
-                "no valid value in the column", source=src, field=field)
+            field = {
+                "can": "Heating Power CAN [kW]",
+                "lin": "Heating Power LIN [W]",
+                "requested": "Requested Heating Power [W]",
+            }[heating]
+            raise (
+                missing_column(table, field)
+                if pos[key] is None
+                else EvsimInputError("no valid value in the column", source=src, field=field)
+            )
         chosen = heating
     elif heating == "auto" and options:
         chosen = next(iter(options))
         still = _standstill(t, v)
         dt = float(np.median(np.diff(t)))
         still_s = float(still.sum()) * dt
-        check: dict[str, Any] = {"standstill_s": round(still_s, 1),
-                                 "threshold_w": HVAC_RESIDUAL_MIN_W, "residual_w": {}}
+        check: dict[str, Any] = {
+            "standstill_s": round(still_s, 1),
+            "threshold_w": HVAC_RESIDUAL_MIN_W,
+            "residual_w": {},
+        }
         if battery_power is not None and still_s >= STANDSTILL_MIN_S:
             ac = aircon[still] if aircon is not None else 0.0
             passing = []
@@ -303,17 +339,26 @@ def _hvac(table: Table, pos: dict[str, int | None], channels: dict[str, np.ndarr
                 if passing:
                     chosen = passing[0]
                     used = table.name(pos[HEATING_CHANNELS[chosen][0]])
-                    _warn(meta, f"{src}: '{first_name}' fails the standstill energy balance "
-                                f"(median battery - HVAC {check['residual_w'][first_name]} W "
-                                f"over {still_s:.0f} s): using '{used}' for heating")
+                    _warn(
+                        meta,
+                        f"{src}: '{first_name}' fails the standstill energy balance "
+                        f"(median battery - HVAC {check['residual_w'][first_name]} W "
+                        f"over {still_s:.0f} s): using '{used}' for heating",
+                    )
                 else:
-                    _warn(meta, f"{src}: no heating channel passes the standstill energy "
-                                f"balance (median battery - HVAC "
-                                f"{check['residual_w'][first_name]} W with '{first_name}'); "
-                                "aux_power_w may overstate the HVAC load")
+                    _warn(
+                        meta,
+                        f"{src}: no heating channel passes the standstill energy "
+                        f"balance (median battery - HVAC "
+                        f"{check['residual_w'][first_name]} W with '{first_name}'); "
+                        "aux_power_w may overstate the HVAC load",
+                    )
         else:
-            check["skipped"] = ("no battery power" if battery_power is None
-                                else f"less than {STANDSTILL_MIN_S:g} s at standstill")
+            check["skipped"] = (
+                "no battery power"
+                if battery_power is None
+                else f"less than {STANDSTILL_MIN_S:g} s at standstill"
+            )
         meta["hvac_check"] = check
     if chosen is not None:
         heat = options[chosen]
@@ -339,8 +384,7 @@ def _overview(path: Path, name: str, meta: dict[str, Any]) -> None:
         head = text.splitlines()[0] if text.strip() else ""
         sep = ";" if head.count(";") > head.count(",") else ","
         df = pd.read_csv(io.StringIO(text), sep=sep, dtype=str, keep_default_na=False)
-    except (EvsimInputError, pd.errors.ParserError, pd.errors.EmptyDataError,
-            ValueError) as exc:
+    except (EvsimInputError, pd.errors.ParserError, pd.errors.EmptyDataError, ValueError) as exc:
         meta["overview_error"] = f"{found}: {exc}"
         return
     cols = {norm_name(c): c for c in df.columns}

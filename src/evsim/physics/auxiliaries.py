@@ -11,8 +11,9 @@ from numba import njit
 
 
 @njit(cache=True)
-def aux_power_demand_w(device_power_w: float, dcdc_efficiency: float,
-                       lv_battery_efficiency: float) -> float:
+def aux_power_demand_w(
+    device_power_w: float, dcdc_efficiency: float, lv_battery_efficiency: float
+) -> float:
     """Power drawn from the HV battery by the auxiliaries, eq 12.
 
     ``P_Dem = P_Ac/(eta_DC/DC*eta_12V_bat)``; the paper takes 0.90 for the

@@ -18,8 +18,9 @@ def terminal_voltage_v(ocv_v: float, r0_ohm: float, current_a: float, v1_v: floa
 
 
 @njit(cache=True)
-def polarisation_voltage_step_v(v1_v: float, current_a: float, r1_ohm: float, c1_f: float,
-                                dt_s: float) -> float:
+def polarisation_voltage_step_v(
+    v1_v: float, current_a: float, r1_ohm: float, c1_f: float, dt_s: float
+) -> float:
     """Advance the RC-pair voltage by one step, eq 14: ``dV1/dt = -V1/(R1*C1) + I/C1``.
 
     Solved exactly for a current held constant over the step (zero-order hold):
@@ -89,8 +90,9 @@ def cell_current_from_power_a(open_circuit_v: float, r0_ohm: float, cell_power_w
 
 
 @njit(cache=True)
-def cell_power_limits_w(open_circuit_v: float, r0_ohm: float, voltage_min_v: float,
-                        voltage_max_v: float) -> tuple[float, float]:
+def cell_power_limits_w(
+    open_circuit_v: float, r0_ohm: float, voltage_min_v: float, voltage_max_v: float
+) -> tuple[float, float]:
     """Terminal power limits set by the cut-off voltages (section 2.2.5).
 
     Discharge stops where the terminal voltage would fall below ``V_min``:
@@ -110,8 +112,9 @@ def cell_power_limits_w(open_circuit_v: float, r0_ohm: float, voltage_min_v: flo
 
 
 @njit(cache=True)
-def charge_limited_currents_a(soc: float, capacity_ah: float, coulombic_efficiency: float,
-                              dt_s: float) -> tuple[float, float]:
+def charge_limited_currents_a(
+    soc: float, capacity_ah: float, coulombic_efficiency: float, dt_s: float
+) -> tuple[float, float]:
     """Cell currents that would empty or fill the cell within one step (eq 18 inverted).
 
     Bounding the current by these keeps the SoC of eq 18 within 0..1.
@@ -173,9 +176,9 @@ def soc_step(soc: float, effective_current_a: float, capacity_ah: float, dt_s: f
     return soc - effective_current_a * dt_s / (3600.0 * capacity_ah)
 
 
-def resistance_temperature_factor(temperature_c: np.ndarray | float,
-                                  table_temperature_c: np.ndarray,
-                                  table_factor: np.ndarray) -> np.ndarray:
+def resistance_temperature_factor(
+    temperature_c: np.ndarray | float, table_temperature_c: np.ndarray, table_factor: np.ndarray
+) -> np.ndarray:
     """Cell resistance at a temperature relative to the reference table (not in the paper).
 
     Between the measured temperatures the logarithm of the resistance is
@@ -212,8 +215,14 @@ def resistance_temperature_factor(temperature_c: np.ndarray | float,
     return np.exp(out)
 
 
-def stored_energy_wh(soc_grid: np.ndarray, ocv_v: np.ndarray, soc_low: float, soc_high: float,
-                     capacity_ah: float, n_cells: float) -> float:
+def stored_energy_wh(
+    soc_grid: np.ndarray,
+    ocv_v: np.ndarray,
+    soc_low: float,
+    soc_high: float,
+    capacity_ah: float,
+    n_cells: float,
+) -> float:
     """Chemical energy stored between two states of charge [W h].
 
     ``E = N_cells * C_cell * integral(V_OC(SoC) dSoC, SoC_low..SoC_high)``: the energy

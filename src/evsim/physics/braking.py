@@ -20,8 +20,7 @@ from numba import njit
 
 
 @njit(cache=True)
-def max_braking_force_n(mass_kg: float, adhesion_coefficient: float,
-                        gravity_mps2: float) -> float:
+def max_braking_force_n(mass_kg: float, adhesion_coefficient: float, gravity_mps2: float) -> float:
     """Maximum braking force the tyres can transmit, eq 7: ``X_BMAX = phi*M*g``.
 
     Parameters
@@ -64,8 +63,9 @@ def brake_force_n(max_braking_force_n: float, brake_cmd: float) -> float:
 
 
 @njit(cache=True)
-def regen_motor_torque_nm(regen_force_n: float, wheel_radius_m: float, gear_ratio: float,
-                          gear_efficiency: float) -> float:
+def regen_motor_torque_nm(
+    regen_force_n: float, wheel_radius_m: float, gear_ratio: float, gear_efficiency: float
+) -> float:
     """Motor braking torque that a regenerative wheel force asks for, eq 4.
 
     ``T_Br = X_BRegen*r_d*eta_G/G`` (eq 4 with the gearbox loss taken in the
@@ -91,8 +91,9 @@ def regen_motor_torque_nm(regen_force_n: float, wheel_radius_m: float, gear_rati
 
 
 @njit(cache=True)
-def regen_torque_limit_nm(motor_speed_radps: float, max_regen_power_w: float,
-                          envelope_torque_nm: float) -> float:
+def regen_torque_limit_nm(
+    motor_speed_radps: float, max_regen_power_w: float, envelope_torque_nm: float
+) -> float:
     """Largest motor braking torque allowed (the ``T_Br_Limited`` cases of section 2.2.2).
 
     When the demanded braking power exceeds ``P_Max_Regen`` the torque is held
@@ -119,8 +120,13 @@ def regen_torque_limit_nm(motor_speed_radps: float, max_regen_power_w: float,
 
 
 @njit(cache=True)
-def available_regen_command(torque_limit_nm: float, gear_ratio: float, gear_efficiency: float,
-                            wheel_radius_m: float, max_braking_force_n: float) -> float:
+def available_regen_command(
+    torque_limit_nm: float,
+    gear_ratio: float,
+    gear_efficiency: float,
+    wheel_radius_m: float,
+    max_braking_force_n: float,
+) -> float:
     """Electric machine's available brake command, eq 10.
 
     ``EM_Available_BC = T_Br_Limited*G/(eta_G*r_d*X_BMAX)``: the largest
@@ -164,8 +170,9 @@ def regen_speed_factor(speed_kmh: float, speed_off_kmh: float, speed_full_kmh: f
 
 
 @njit(cache=True)
-def regen_deceleration_factor(demanded_deceleration_mps2: float,
-                              max_deceleration_mps2: float) -> float:
+def regen_deceleration_factor(
+    demanded_deceleration_mps2: float, max_deceleration_mps2: float
+) -> float:
     """Deceleration regeneration factor (Figure 6): 1 up to the limit (0.7 g), 0 above it."""
     return 1.0 if demanded_deceleration_mps2 <= max_deceleration_mps2 else 0.0
 

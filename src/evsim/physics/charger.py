@@ -10,8 +10,9 @@ from __future__ import annotations
 import numpy as np
 
 
-def charger_efficiency(ambient_c: float | np.ndarray, table_ambient_c: np.ndarray,
-                       table_efficiency: np.ndarray) -> float | np.ndarray:
+def charger_efficiency(
+    ambient_c: float | np.ndarray, table_ambient_c: np.ndarray, table_efficiency: np.ndarray
+) -> float | np.ndarray:
     """Battery-to-wall efficiency at an ambient temperature [-].
 
     Linear interpolation in a table of measured ratios, held constant beyond its

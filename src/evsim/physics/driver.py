@@ -9,8 +9,7 @@ COMMAND_LIMIT_PCT = 100.0
 
 
 @njit(cache=True)
-def pi_command_pct(error_mps: float, integral_mps_s: float, p_gain: float,
-                   i_gain: float) -> float:
+def pi_command_pct(error_mps: float, integral_mps_s: float, p_gain: float, i_gain: float) -> float:
     """Unsaturated PI driver command, eq 6: ``u = P*e + I*integral(e dt)``.
 
     Parameters
@@ -33,8 +32,9 @@ def pi_command_pct(error_mps: float, integral_mps_s: float, p_gain: float,
 
 
 @njit(cache=True)
-def pi_driver_step(error_mps: float, integral_mps_s: float, p_gain: float, i_gain: float,
-                   dt_s: float) -> tuple[float, float]:
+def pi_driver_step(
+    error_mps: float, integral_mps_s: float, p_gain: float, i_gain: float, dt_s: float
+) -> tuple[float, float]:
     """One step of the saturated PI driver with anti-windup (eq 6).
 
     The integral advances by ``error*dt`` and the command is clamped to +-100 %.

@@ -41,8 +41,9 @@ def grade_resistance_n(mass_kg: float, gravity_mps2: float, angle_rad: float) ->
 
 
 @njit(cache=True)
-def rolling_resistance_coefficient(speed_mps: float, base_coefficient: float,
-                                   speed_scale_mps: float) -> float:
+def rolling_resistance_coefficient(
+    speed_mps: float, base_coefficient: float, speed_scale_mps: float
+) -> float:
     """Speed-dependent rolling resistance coefficient, eq 28: ``C_RR = 0.01*(1 + V/100)``.
 
     Written as ``C_RR = c0*(1 + V/V_s)``; the paper has ``c0 = 0.01`` and
@@ -67,15 +68,21 @@ def rolling_resistance_coefficient(speed_mps: float, base_coefficient: float,
 
 
 @njit(cache=True)
-def rolling_resistance_n(rolling_coefficient: float, mass_kg: float, gravity_mps2: float,
-                         angle_rad: float) -> float:
+def rolling_resistance_n(
+    rolling_coefficient: float, mass_kg: float, gravity_mps2: float, angle_rad: float
+) -> float:
     """Rolling resistance, eq 24: ``R_R = C_RR*M*g*cos(alpha)``."""
     return rolling_coefficient * mass_kg * gravity_mps2 * math.cos(angle_rad)
 
 
 @njit(cache=True)
-def aerodynamic_drag_n(air_density_kgpm3: float, frontal_area_m2: float,
-                       drag_coefficient: float, speed_mps: float, wind_speed_mps: float) -> float:
+def aerodynamic_drag_n(
+    air_density_kgpm3: float,
+    frontal_area_m2: float,
+    drag_coefficient: float,
+    speed_mps: float,
+    wind_speed_mps: float,
+) -> float:
     """Aerodynamic drag, eq 25: ``R_A = 1/2*rho*A_F*C_d*(V - V_wind)^2``.
 
     ``V_wind`` is positive for a tailwind. The sign follows the relative air
@@ -104,15 +111,15 @@ def aerodynamic_drag_n(air_density_kgpm3: float, frontal_area_m2: float,
 
 
 @njit(cache=True)
-def inertia_resistance_n(rotating_inertia_factor: float, mass_kg: float,
-                         accel_mps2: float) -> float:
+def inertia_resistance_n(
+    rotating_inertia_factor: float, mass_kg: float, accel_mps2: float
+) -> float:
     """Inertia resistance, eq 26: ``R_I = delta*M*a`` (translation plus rotating parts)."""
     return rotating_inertia_factor * mass_kg * accel_mps2
 
 
 @njit(cache=True)
-def acceleration_mps2(net_force_n: float, rotating_inertia_factor: float,
-                      mass_kg: float) -> float:
+def acceleration_mps2(net_force_n: float, rotating_inertia_factor: float, mass_kg: float) -> float:
     """Acceleration that a net force gives the vehicle, eq 26 solved for ``a``.
 
     ``R_I = delta*M*a`` is the force the inertia opposes; the net of the tractive,
@@ -136,8 +143,9 @@ def acceleration_mps2(net_force_n: float, rotating_inertia_factor: float,
 
 
 @njit(cache=True)
-def transmission_resistance_n(rolling_n: float, aero_n: float, grade_n: float, inertia_n: float,
-                              gear_efficiency: float) -> float:
+def transmission_resistance_n(
+    rolling_n: float, aero_n: float, grade_n: float, inertia_n: float, gear_efficiency: float
+) -> float:
     """Transmission resistance, eq 27: ``R_T = (R_R + R_A + R_theta + R_I)*(1 - eta_G)/eta_G``.
 
     The gearbox loss expressed as a force at the wheels (traction direction).
@@ -146,15 +154,22 @@ def transmission_resistance_n(rolling_n: float, aero_n: float, grade_n: float, i
 
 
 @njit(cache=True)
-def wheel_power_w(grade_n: float, rolling_n: float, aero_n: float, inertia_n: float,
-                  transmission_n: float, speed_mps: float) -> float:
+def wheel_power_w(
+    grade_n: float,
+    rolling_n: float,
+    aero_n: float,
+    inertia_n: float,
+    transmission_n: float,
+    speed_mps: float,
+) -> float:
     """Power to overcome the opposing forces, eq 22: ``(R_theta+R_R+R_A+R_I+R_T)*V``."""
     return (grade_n + rolling_n + aero_n + inertia_n + transmission_n) * speed_mps
 
 
 @njit(cache=True)
-def coastdown_force_n(speed_mps: float, a_n: float, b_n_per_mps: float,
-                      c_n_per_mps2: float) -> float:
+def coastdown_force_n(
+    speed_mps: float, a_n: float, b_n_per_mps: float, c_n_per_mps2: float
+) -> float:
     """Coast-down road load ``F = A + B*V + C*V^2`` (SAE J2263 / US EPA form).
 
     Parameters
@@ -175,8 +190,12 @@ def coastdown_force_n(speed_mps: float, a_n: float, b_n_per_mps: float,
 
 
 @njit(cache=True)
-def coastdown_aero_n(speed_mps: float, c_n_per_mps2: float, air_density_kgpm3: float,
-                     reference_air_density_kgpm3: float) -> float:
+def coastdown_aero_n(
+    speed_mps: float,
+    c_n_per_mps2: float,
+    air_density_kgpm3: float,
+    reference_air_density_kgpm3: float,
+) -> float:
     """The aerodynamic (C) term of a coast-down road load at another air density.
 
     ``F_C = C*V^2*rho/rho_ref``: the C term is drag, which scales with the air
@@ -200,8 +219,9 @@ def coastdown_aero_n(speed_mps: float, c_n_per_mps2: float, air_density_kgpm3: f
     return c_n_per_mps2 * speed_mps * speed_mps * air_density_kgpm3 / reference_air_density_kgpm3
 
 
-def rolling_temperature_factor(ambient_c: float | np.ndarray, coefficient_per_k: float,
-                               reference_c: float) -> float | np.ndarray:
+def rolling_temperature_factor(
+    ambient_c: float | np.ndarray, coefficient_per_k: float, reference_c: float
+) -> float | np.ndarray:
     """Rolling resistance at an ambient temperature relative to a reference (not in the paper).
 
     The tyre-test temperature correction of ISO 28580 (clause 10.2),

@@ -35,8 +35,9 @@ def barometric_pressure_pa(altitude_m: float | np.ndarray) -> float | np.ndarray
     return P_SEA_LEVEL_PA * (1.0 - 2.25577e-5 * altitude_m) ** 5.25588
 
 
-def air_density_kgpm3(ambient_c: float | np.ndarray,
-                      pressure_pa: float | np.ndarray) -> float | np.ndarray:
+def air_density_kgpm3(
+    ambient_c: float | np.ndarray, pressure_pa: float | np.ndarray
+) -> float | np.ndarray:
     """Density of dry air by the ideal gas law: ``rho = p / (R_air * T)``.
 
     Parameters

@@ -54,9 +54,16 @@ def cabin_heat_loss_w(cabin_c: float, ambient_c: float, ua_w_per_k: float) -> fl
 
 
 @njit(cache=True)
-def hvac_heat_request_w(setpoint_c: float, cabin_c: float, ambient_c: float,
-                        ua_w_per_k: float, solar_w: float, occupant_w: float,
-                        heat_capacity_j_per_k: float, tau_s: float) -> float:
+def hvac_heat_request_w(
+    setpoint_c: float,
+    cabin_c: float,
+    ambient_c: float,
+    ua_w_per_k: float,
+    solar_w: float,
+    occupant_w: float,
+    heat_capacity_j_per_k: float,
+    tau_s: float,
+) -> float:
     """Heat the climate control asks for, eq H2 [W] (positive = heating, negative = cooling).
 
     Parameters
@@ -84,8 +91,9 @@ def hvac_heat_delivered_w(request_w: float, heater_max_w: float, cooler_max_w: f
 
 
 @njit(cache=True)
-def hvac_electric_power_w(heat_w: float, heater_cop: float, cooler_cop: float,
-                          blower_w: float) -> float:
+def hvac_electric_power_w(
+    heat_w: float, heater_cop: float, cooler_cop: float, blower_w: float
+) -> float:
     """Electrical load of one heat flow of the climate system, a term of eq H7 [W].
 
     Parameters
@@ -103,9 +111,16 @@ def hvac_electric_power_w(heat_w: float, heater_cop: float, cooler_cop: float,
 
 
 @njit(cache=True)
-def cabin_temperature_step_c(cabin_c: float, ambient_c: float, heat_w: float,
-                             solar_w: float, occupant_w: float, ua_w_per_k: float,
-                             heat_capacity_j_per_k: float, dt_s: float) -> float:
+def cabin_temperature_step_c(
+    cabin_c: float,
+    ambient_c: float,
+    heat_w: float,
+    solar_w: float,
+    occupant_w: float,
+    ua_w_per_k: float,
+    heat_capacity_j_per_k: float,
+    dt_s: float,
+) -> float:
     """Advance the cabin temperature by one step of eq H1 (explicit Euler) [degC].
 
     ``heat_w`` is the climate system's heat into the cabin, ``Q_core + Q_ac``.
@@ -117,38 +132,60 @@ def cabin_temperature_step_c(cabin_c: float, ambient_c: float, heat_w: float,
 
 
 @njit(cache=True)
-def loop_target_temperature_c(cabin_c: float, request_w: float, core_ua_w_per_k: float,
-                              loop_max_c: float) -> float:
+def loop_target_temperature_c(
+    cabin_c: float, request_w: float, core_ua_w_per_k: float, loop_max_c: float
+) -> float:
     """Coolant-loop temperature that delivers the heat request, eq H3 [degC]."""
     return min(cabin_c + request_w / core_ua_w_per_k, loop_max_c)
 
 
 @njit(cache=True)
-def heater_core_heat_w(loop_c: float, cabin_c: float, core_ua_w_per_k: float,
-                       request_w: float) -> float:
+def heater_core_heat_w(
+    loop_c: float, cabin_c: float, core_ua_w_per_k: float, request_w: float
+) -> float:
     """Heat the heater core gives the cabin air, eq H4 [W]: what the loop can give,
     at most the request."""
     return min(max(core_ua_w_per_k * (loop_c - cabin_c), 0.0), max(request_w, 0.0))
 
 
 @njit(cache=True)
-def heater_power_w(core_heat_w: float, loop_c: float, loop_target_c: float,
-                   loop_heat_capacity_j_per_k: float, loop_tau_s: float,
-                   heater_max_w: float) -> float:
+def heater_power_w(
+    core_heat_w: float,
+    loop_c: float,
+    loop_target_c: float,
+    loop_heat_capacity_j_per_k: float,
+    loop_tau_s: float,
+    heater_max_w: float,
+) -> float:
     """Heat the HV heater puts into the coolant loop, eq H5 [W]."""
     want = core_heat_w + loop_heat_capacity_j_per_k * (loop_target_c - loop_c) / loop_tau_s
     return min(max(want, 0.0), heater_max_w)
 
 
 @njit(cache=True)
-def hvac_power_trace_w(ambient_c: np.ndarray, on: np.ndarray, setpoint_c: float,
-                       cabin_start_c: float,
-                       dt_s: float, ua_w_per_k: float, heat_capacity_j_per_k: float,
-                       solar_w: float, occupant_w: float, tau_s: float, heater_max_w: float,
-                       heater_cop: float, cooler_max_w: float, cooler_cop: float,
-                       blower_w: float, loop_heat_capacity_j_per_k: float,
-                       core_ua_w_per_k: float, loop_max_c: float, loop_tau_s: float,
-                       power_w: np.ndarray, cabin_c: np.ndarray) -> None:
+def hvac_power_trace_w(
+    ambient_c: np.ndarray,
+    on: np.ndarray,
+    setpoint_c: float,
+    cabin_start_c: float,
+    dt_s: float,
+    ua_w_per_k: float,
+    heat_capacity_j_per_k: float,
+    solar_w: float,
+    occupant_w: float,
+    tau_s: float,
+    heater_max_w: float,
+    heater_cop: float,
+    cooler_max_w: float,
+    cooler_cop: float,
+    blower_w: float,
+    loop_heat_capacity_j_per_k: float,
+    core_ua_w_per_k: float,
+    loop_max_c: float,
+    loop_tau_s: float,
+    power_w: np.ndarray,
+    cabin_c: np.ndarray,
+) -> None:
     """Electrical HVAC load and cabin temperature over a trip (eq H1-H7).
 
     The coolant loop starts at the cabin's temperature. Where ``on[k]`` is 0 (the
@@ -160,27 +197,55 @@ def hvac_power_trace_w(ambient_c: np.ndarray, on: np.ndarray, setpoint_c: float,
     t_cab = cabin_start_c
     t_loop = cabin_start_c
     for k in range(ambient_c.shape[0]):
-        req = hvac_heat_request_w(setpoint_c, t_cab, ambient_c[k], ua_w_per_k, solar_w,
-                                  occupant_w, heat_capacity_j_per_k, tau_s)
+        req = hvac_heat_request_w(
+            setpoint_c,
+            t_cab,
+            ambient_c[k],
+            ua_w_per_k,
+            solar_w,
+            occupant_w,
+            heat_capacity_j_per_k,
+            tau_s,
+        )
         q_core = 0.0
         q_heater = 0.0
         q_ac = 0.0
         if on[k] < 0.5:
             power_w[k] = 0.0
             cabin_c[k] = t_cab
-            t_cab = cabin_temperature_step_c(t_cab, ambient_c[k], 0.0, solar_w, occupant_w,
-                                             ua_w_per_k, heat_capacity_j_per_k, dt_s)
+            t_cab = cabin_temperature_step_c(
+                t_cab,
+                ambient_c[k],
+                0.0,
+                solar_w,
+                occupant_w,
+                ua_w_per_k,
+                heat_capacity_j_per_k,
+                dt_s,
+            )
             continue
         if req > 0.0:
             target = loop_target_temperature_c(t_cab, req, core_ua_w_per_k, loop_max_c)
             q_core = heater_core_heat_w(t_loop, t_cab, core_ua_w_per_k, req)
-            q_heater = heater_power_w(q_core, t_loop, target, loop_heat_capacity_j_per_k,
-                                      loop_tau_s, heater_max_w)
+            q_heater = heater_power_w(
+                q_core, t_loop, target, loop_heat_capacity_j_per_k, loop_tau_s, heater_max_w
+            )
         else:
             q_ac = hvac_heat_delivered_w(req, 0.0, cooler_max_w)
-        power_w[k] = (hvac_electric_power_w(q_heater, heater_cop, cooler_cop, 0.0)
-                      + hvac_electric_power_w(q_ac, heater_cop, cooler_cop, 0.0) + blower_w)
+        power_w[k] = (
+            hvac_electric_power_w(q_heater, heater_cop, cooler_cop, 0.0)
+            + hvac_electric_power_w(q_ac, heater_cop, cooler_cop, 0.0)
+            + blower_w
+        )
         cabin_c[k] = t_cab
         t_loop += (q_heater - q_core) * dt_s / loop_heat_capacity_j_per_k
-        t_cab = cabin_temperature_step_c(t_cab, ambient_c[k], q_core + q_ac, solar_w,
-                                         occupant_w, ua_w_per_k, heat_capacity_j_per_k, dt_s)
+        t_cab = cabin_temperature_step_c(
+            t_cab,
+            ambient_c[k],
+            q_core + q_ac,
+            solar_w,
+            occupant_w,
+            ua_w_per_k,
+            heat_capacity_j_per_k,
+            dt_s,
+        )

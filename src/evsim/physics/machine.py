@@ -41,8 +41,9 @@ def shaft_power_w(torque_nm: float, speed_radps: float) -> float:
 
 
 @njit(cache=True)
-def torque_envelope_nm(speed_radps: float, max_torque_nm: float, max_power_w: float,
-                       max_speed_radps: float) -> float:
+def torque_envelope_nm(
+    speed_radps: float, max_torque_nm: float, max_power_w: float, max_speed_radps: float
+) -> float:
     """Peak torque available at a motor speed (Figure 2C).
 
     Constant torque up to the base speed, constant power above it, zero beyond
@@ -118,8 +119,9 @@ def electrical_power_w(mechanical_power_w: float, efficiency: float) -> float:
 
 
 @njit(cache=True)
-def load_dependent_electrical_power_w(mechanical_power_w: float, efficiency: float,
-                                      no_load_loss_w: float) -> float:
+def load_dependent_electrical_power_w(
+    mechanical_power_w: float, efficiency: float, no_load_loss_w: float
+) -> float:
     """DC power of the drive when its no-load loss is already in the road load.
 
     A coast-down test is run with the drive connected: the machine turns with the

@@ -27,8 +27,9 @@ def motor_speed_radps(vehicle_speed_mps: float, gear_ratio: float, wheel_radius_
 
 
 @njit(cache=True)
-def tractive_force_n(motor_torque_nm: float, gear_ratio: float, gear_efficiency: float,
-                     wheel_radius_m: float) -> float:
+def tractive_force_n(
+    motor_torque_nm: float, gear_ratio: float, gear_efficiency: float, wheel_radius_m: float
+) -> float:
     """Tractive force at the wheels, eq 21: ``F_T = T_motor*G*eta_G/r_d``.
 
     Parameters

@@ -18,8 +18,7 @@ def city_running_fe(ftp: float, us06: float, sc03: float) -> float:
     ftp, us06, sc03 : float
         Consumption on FTP-75, US06 and SC03 [W h/km].
     """
-    return (0.82 * (0.89 / ftp + 0.11 / us06) + 0.18 / ftp
-            + 0.133 * 1.083 * (1.0 / sc03 - 1.0 / ftp))
+    return 0.82 * (0.89 / ftp + 0.11 / us06) + 0.18 / ftp + 0.133 * 1.083 * (1.0 / sc03 - 1.0 / ftp)
 
 
 def city_fc(city_running_fe_km_per_wh: float) -> float:
@@ -59,8 +58,13 @@ def five_cycle(ftp: float, us06: float, sc03: float, hwfet: float) -> dict[str, 
     hrf = highway_running_fe(us06, hwfet, sc03, ftp)
     cfc = city_fc(crf)
     hfc = highway_fc(hrf)
-    return {"city_running": 1.0 / crf, "city_fc": cfc, "highway_running": 1.0 / hrf,
-            "highway_fc": hfc, "combined_fc": combined_fc(cfc, hfc)}
+    return {
+        "city_running": 1.0 / crf,
+        "city_fc": cfc,
+        "highway_running": 1.0 / hrf,
+        "highway_fc": hfc,
+        "combined_fc": combined_fc(cfc, hfc),
+    }
 
 
 # ---------------------------------------------------------------------------

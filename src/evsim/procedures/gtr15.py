@@ -41,8 +41,9 @@ def k_factors(first_cycle_wh: float, ube_wh: float, n_complete: int) -> np.ndarr
     return np.concatenate([[k1], np.full(n_complete - 1, (1.0 - k1) / (n_complete - 1))])
 
 
-def weighted_dc_consumption_wh_per_km(cycle_wh: np.ndarray, cycle_km: np.ndarray,
-                                      k: np.ndarray) -> float:
+def weighted_dc_consumption_wh_per_km(
+    cycle_wh: np.ndarray, cycle_km: np.ndarray, k: np.ndarray
+) -> float:
     """``EC_DC = sum_j K_j dE_j / d_j`` over the complete cycles [W h/km]."""
     return float(np.sum(k * np.asarray(cycle_wh) / np.asarray(cycle_km)))
 
@@ -52,8 +53,9 @@ def pure_electric_range_km(ube_wh: float, ec_dc_wh_per_km: float) -> float:
     return ube_wh / ec_dc_wh_per_km
 
 
-def per_cycle_split(power_w: np.ndarray, speed_mps: np.ndarray, dt_s: float,
-                    steps_per_cycle: int) -> tuple[np.ndarray, np.ndarray, float, float]:
+def per_cycle_split(
+    power_w: np.ndarray, speed_mps: np.ndarray, dt_s: float, steps_per_cycle: int
+) -> tuple[np.ndarray, np.ndarray, float, float]:
     """DC energy and distance of each complete cycle of a run, and of the whole run.
 
     Parameters
@@ -77,5 +79,9 @@ def per_cycle_split(power_w: np.ndarray, speed_mps: np.ndarray, dt_s: float,
     d = 0.5 * (speed_mps[:-1] + speed_mps[1:]) * dt_s / 1000.0
     k = e.size // steps_per_cycle
     n = k * steps_per_cycle
-    return (e[:n].reshape(k, steps_per_cycle).sum(axis=1),
-            d[:n].reshape(k, steps_per_cycle).sum(axis=1), float(e.sum()), float(d.sum()))
+    return (
+        e[:n].reshape(k, steps_per_cycle).sum(axis=1),
+        d[:n].reshape(k, steps_per_cycle).sum(axis=1),
+        float(e.sum()),
+        float(d.sum()),
+    )

@@ -56,28 +56,37 @@ WLTP_AMBIENT_C = 23.0
 NEDC_AMBIENT_C = 25.0
 
 
-def _deplete(vehicle: Vehicle, test: str, cycle: str, ambient_c: float,
-             dt_s: float) -> RangeResult:
-    return range_to_depletion(at_test_mass(vehicle, test), cycle, ambient_c=ambient_c,
-                              dt_s=dt_s, hvac="off")
+def _deplete(vehicle: Vehicle, test: str, cycle: str, ambient_c: float, dt_s: float) -> RangeResult:
+    return range_to_depletion(
+        at_test_mass(vehicle, test), cycle, ambient_c=ambient_c, dt_s=dt_s, hvac="off"
+    )
 
 
 def _wall_wh_per_km(r: RangeResult) -> float:
     s = r.summary
     if s["wall_wh_per_km"] is None:
-        raise EvsimInputError("the certification figures need the charger's efficiency "
-                              "(a 'charger' section with efficiency_by_ambient_c)",
-                              source=r.result.vehicle.origin, field="charger")
+        raise EvsimInputError(
+            "the certification figures need the charger's efficiency "
+            "(a 'charger' section with efficiency_by_ambient_c)",
+            source=r.result.vehicle.origin,
+            field="charger",
+        )
     return float(s["wall_wh_per_km"])
 
 
 def _run_facts(r: RangeResult) -> dict[str, Any]:
     s = r.summary
-    return {"range_km": s["range_km"], "stop_reason": s["stop_reason"],
-            "battery_wh_per_km": s["consumption_wh_per_km"],
-            "wall_wh_per_km": s["wall_wh_per_km"], "battery_energy_wh": s["battery_energy_wh"],
-            "wall_energy_wh": s["wall_energy_wh"], "charger_efficiency": s["charger_efficiency"],
-            "cycles_driven": s["cycles_driven"], "energy_closure_pct": s["energy_closure_pct"]}
+    return {
+        "range_km": s["range_km"],
+        "stop_reason": s["stop_reason"],
+        "battery_wh_per_km": s["consumption_wh_per_km"],
+        "wall_wh_per_km": s["wall_wh_per_km"],
+        "battery_energy_wh": s["battery_energy_wh"],
+        "wall_energy_wh": s["wall_energy_wh"],
+        "charger_efficiency": s["charger_efficiency"],
+        "cycles_driven": s["cycles_driven"],
+        "energy_closure_pct": s["energy_closure_pct"],
+    }
 
 
 def epa_two_cycle(vehicle: Vehicle, dt_s: float = 0.1) -> dict[str, Any]:
@@ -93,7 +102,7 @@ def epa_two_cycle(vehicle: Vehicle, dt_s: float = 0.1) -> dict[str, Any]:
     rng_h = epa.adjusted_range(hwy.distance_km * mi)
     return {
         "method": "EPA 2-cycle (40 CFR 600.116-12(a), SAE J1634 full-depletion UDDS and "
-                  "HWFET): wall energy, label = raw x 0.7, combined 55/45",
+        "HWFET): wall energy, label = raw x 0.7, combined 55/45",
         "city_mpge": epa.mpge(adj_c),
         "highway_mpge": epa.mpge(adj_h),
         "combined_mpge": epa.mpge(comb),
@@ -116,12 +125,13 @@ def epa_two_cycle(vehicle: Vehicle, dt_s: float = 0.1) -> dict[str, Any]:
 
 def epa_five_cycle_paper(vehicle: Vehicle, dt_s: float = 0.1) -> dict[str, Any]:
     """The paper's 5-cycle formula (eq 30-34) on battery energy, case 2 devices."""
-    wh = {c: epa_test(vehicle, c, "case2", dt_s).summary["consumption_wh_per_km"]
-          for c in EPA_CYCLES}
+    wh = {
+        c: epa_test(vehicle, c, "case2", dt_s).summary["consumption_wh_per_km"] for c in EPA_CYCLES
+    }
     f = epa.five_cycle(wh["ftp75"], wh["us06"], wh["sc03"], wh["hwfet"])
     return {
         "method": "the paper's eq 30-34 (5-cycle formula) on battery (DC) energy, FTP-75, "
-                  "US06, SC03, HWFET once each, case 2 devices",
+        "US06, SC03, HWFET once each, case 2 devices",
         "cycle_wh_per_km": wh,
         "city_wh_per_km": f["city_fc"],
         "highway_wh_per_km": f["highway_fc"],
@@ -136,10 +146,14 @@ def wltp(vehicle: Vehicle, dt_s: float = 0.1) -> dict[str, Any]:
     res = r.result
     steps = round(r.cycle.duration_s / res.dt_s)
     cyc_wh, cyc_km, ube, dist = gtr15.per_cycle_split(
-        res.channel("battery_power_w"), res.channel("speed_mps"), res.dt_s, steps)
+        res.channel("battery_power_w"), res.channel("speed_mps"), res.dt_s, steps
+    )
     if cyc_wh.size == 0:
-        raise EvsimInputError("the battery did not last one WLTC: no pure electric range",
-                              source=vehicle.origin, field="battery")
+        raise EvsimInputError(
+            "the battery did not last one WLTC: no pure electric range",
+            source=vehicle.origin,
+            field="battery",
+        )
     k = gtr15.k_factors(float(cyc_wh[0]), ube, cyc_wh.size)
     ec_dc = gtr15.weighted_dc_consumption_wh_per_km(cyc_wh, cyc_km, k)
     per = gtr15.pure_electric_range_km(ube, ec_dc)
@@ -147,7 +161,7 @@ def wltp(vehicle: Vehicle, dt_s: float = 0.1) -> dict[str, Any]:
     wall = _wall_wh_per_km(r) * r.distance_km  # the AC energy to recharge
     return {
         "method": "UN GTR 15 Annex 8 consecutive cycle procedure, WLTC class 3b to "
-                  "break-off: PER = UBE / EC_DC (K-weighted cycles), EC = E_AC / PER",
+        "break-off: PER = UBE / EC_DC (K-weighted cycles), EC = E_AC / PER",
         "combined_wh_per_km": wall / per,
         "range_km": per,
         "ube_wh": ube,
@@ -167,7 +181,7 @@ def nedc(vehicle: Vehicle, dt_s: float = 0.1) -> dict[str, Any]:
     r = _deplete(vehicle, "nedc", "nedc", NEDC_AMBIENT_C, dt_s)
     return {
         "method": "UN R101 Annex 9: NEDC repeated from full charge to depletion; "
-                  "consumption = recharge energy / range",
+        "consumption = recharge energy / range",
         "wh_per_km": _wall_wh_per_km(r),
         "range_km": r.distance_km,
         "test_mass_kg": at_test_mass(vehicle, "nedc").body.mass_kg,
@@ -188,14 +202,24 @@ def label(vehicle: Vehicle | str, dt_s: float = 0.1) -> LabelResult:
         and ``nedc`` (``wh_per_km``, ``range_km``, ...).
     """
     v = load_vehicle(vehicle) if not isinstance(vehicle, Vehicle) else vehicle
-    return LabelResult({"vehicle": v.name, "epa": epa_two_cycle(v, dt_s),
-            "epa_5cycle_paper": epa_five_cycle_paper(v, dt_s), "wltp": wltp(v, dt_s),
-            "nedc": nedc(v, dt_s)})
+    return LabelResult(
+        {
+            "vehicle": v.name,
+            "epa": epa_two_cycle(v, dt_s),
+            "epa_5cycle_paper": epa_five_cycle_paper(v, dt_s),
+            "wltp": wltp(v, dt_s),
+            "nedc": nedc(v, dt_s),
+        }
+    )
 
 
 #: The tests of :meth:`LabelResult.to_pandas`: name, cycle, section of the report.
-LABEL_TESTS = (("EPA city", "udds", "epa"), ("EPA highway", "hwfet", "epa"),
-               ("WLTP", "wltc_class3b", "wltp"), ("NEDC", "nedc", "nedc"))
+LABEL_TESTS = (
+    ("EPA city", "udds", "epa"),
+    ("EPA highway", "hwfet", "epa"),
+    ("WLTP", "wltc_class3b", "wltp"),
+    ("NEDC", "nedc", "nedc"),
+)
 
 
 @dataclass(eq=False)
@@ -227,33 +251,53 @@ class LabelResult(ReportMapping):
         per_km = 1e4 / M_PER_MI  # kWh/100 mi -> Wh/km
         km = M_PER_MI / 1000.0
         figures = {
-            "udds": (e["city_kwh_per_100mi"] * per_km, e["city_range_mi"] * km,
-                     e["udds"]["range_km"], e["udds"]),
-            "hwfet": (e["highway_kwh_per_100mi"] * per_km, e["highway_range_mi"] * km,
-                      e["hwfet"]["range_km"], e["hwfet"]),
-            "wltc_class3b": (w["combined_wh_per_km"], w["range_km"],
-                             w["distance_to_break_off_km"], w),
+            "udds": (
+                e["city_kwh_per_100mi"] * per_km,
+                e["city_range_mi"] * km,
+                e["udds"]["range_km"],
+                e["udds"],
+            ),
+            "hwfet": (
+                e["highway_kwh_per_100mi"] * per_km,
+                e["highway_range_mi"] * km,
+                e["hwfet"]["range_km"],
+                e["hwfet"],
+            ),
+            "wltc_class3b": (
+                w["combined_wh_per_km"],
+                w["range_km"],
+                w["distance_to_break_off_km"],
+                w,
+            ),
             "nedc": (n["wh_per_km"], n["range_km"], n["range_km"], n),
         }
         rows = []
         for test, cycle, section in LABEL_TESTS:
             wh, rng, dist, run = figures[cycle]
-            rows.append({"test": test, "cycle": cycle, "label_wh_per_km": wh,
-                         "label_range_km": rng, "distance_km": dist,
-                         "wall_wh_per_km": run["wall_wh_per_km"],
-                         "battery_wh_per_km": run["battery_wh_per_km"],
-                         "stop_reason": run["stop_reason"],
-                         "cycles_driven": run["cycles_driven"],
-                         "test_mass_kg": s[section]["test_mass_kg"],
-                         "ambient_c": s[section]["ambient_c"]})
+            rows.append(
+                {
+                    "test": test,
+                    "cycle": cycle,
+                    "label_wh_per_km": wh,
+                    "label_range_km": rng,
+                    "distance_km": dist,
+                    "wall_wh_per_km": run["wall_wh_per_km"],
+                    "battery_wh_per_km": run["battery_wh_per_km"],
+                    "stop_reason": run["stop_reason"],
+                    "cycles_driven": run["cycles_driven"],
+                    "test_mass_kg": s[section]["test_mass_kg"],
+                    "ambient_c": s[section]["ambient_c"],
+                }
+            )
         return pd.DataFrame(rows)
 
     def format(self) -> str:
         """The text ``evsim label`` prints."""
         return _format_label(self.summary)
 
-    def plot(self, ax: Any = None, *, path: PlotPath | None = None,
-             fmt: str | None = None) -> Figure:
+    def plot(
+        self, ax: Any = None, *, path: PlotPath | None = None, fmt: str | None = None
+    ) -> Figure:
         """The label consumption of each test as bars, its range written above.
 
         Parameters
@@ -286,33 +330,35 @@ class LabelResult(ReportMapping):
 def _format_label(rep: dict[str, Any]) -> str:
     """Plain-text report of :func:`label`."""
     e, f, w, n = rep["epa"], rep["epa_5cycle_paper"], rep["wltp"], rep["nedc"]
-    return "\n".join([
-        f"{rep['vehicle']}: certification figures (simulated)",
-        "",
-        f"EPA label, 2-cycle method (wall energy, x 0.7; {e['test_mass_kg']:.0f} kg, "
-        f"{e['ambient_c']:g} degC)",
-        f"  city       {e['city_mpge']:6.1f} MPGe  {e['city_kwh_per_100mi']:5.1f} kWh/100 mi  "
-        f"range {e['city_range_mi']:5.1f} mi",
-        f"  highway    {e['highway_mpge']:6.1f} MPGe  {e['highway_kwh_per_100mi']:5.1f} kWh/100 "
-        f"mi  range {e['highway_range_mi']:5.1f} mi",
-        f"  combined   {e['combined_mpge']:6.1f} MPGe  {e['combined_kwh_per_100mi']:5.1f} "
-        f"kWh/100 mi  range {e['range_mi']:5.1f} mi",
-        f"  raw (unadjusted): city {e['raw_city_mpge']:.1f}, highway "
-        f"{e['raw_highway_mpge']:.1f} MPGe; usable battery energy "
-        f"{e['usable_battery_energy_wh'] / 1000:.2f} kWh (chemical)",
-        "",
-        "EPA, the paper's 5-cycle formula (eq 30-34; battery energy, case 2 devices)",
-        f"  city {f['city_wh_per_km']:6.1f}  highway {f['highway_wh_per_km']:6.1f}  combined "
-        f"{f['combined_wh_per_km']:6.1f} Wh/km  ({f['combined_mpge']:.1f} MPGe)",
-        "",
-        f"WLTP class 3b, GTR 15 consecutive cycles ({w['test_mass_kg']:.0f} kg, "
-        f"{w['ambient_c']:g} degC)",
-        f"  combined {w['combined_wh_per_km']:6.1f} Wh/km from the wall; PER "
-        f"{w['range_km']:6.1f} km (UBE {w['ube_wh'] / 1000:.2f} kWh / EC_DC "
-        f"{w['ec_dc_wh_per_km']:.1f} Wh/km; break-off after {w['distance_to_break_off_km']:.1f}"
-        f" km, {w['cycles_driven']:.2f} cycles, stop: {w['stop_reason']})",
-        "",
-        f"NEDC, R101 ({n['test_mass_kg']:.0f} kg, {n['ambient_c']:g} degC)",
-        f"  {n['wh_per_km']:6.1f} Wh/km from the wall; range {n['range_km']:6.1f} km "
-        f"({n['cycles_driven']:.2f} cycles, stop: {n['stop_reason']})",
-    ])
+    return "\n".join(
+        [
+            f"{rep['vehicle']}: certification figures (simulated)",
+            "",
+            f"EPA label, 2-cycle method (wall energy, x 0.7; {e['test_mass_kg']:.0f} kg, "
+            f"{e['ambient_c']:g} degC)",
+            f"  city       {e['city_mpge']:6.1f} MPGe  {e['city_kwh_per_100mi']:5.1f} kWh/100 mi  "
+            f"range {e['city_range_mi']:5.1f} mi",
+            f"  highway    {e['highway_mpge']:6.1f} MPGe  "
+            f"{e['highway_kwh_per_100mi']:5.1f} kWh/100 mi  range {e['highway_range_mi']:5.1f} mi",
+            f"  combined   {e['combined_mpge']:6.1f} MPGe  {e['combined_kwh_per_100mi']:5.1f} "
+            f"kWh/100 mi  range {e['range_mi']:5.1f} mi",
+            f"  raw (unadjusted): city {e['raw_city_mpge']:.1f}, highway "
+            f"{e['raw_highway_mpge']:.1f} MPGe; usable battery energy "
+            f"{e['usable_battery_energy_wh'] / 1000:.2f} kWh (chemical)",
+            "",
+            "EPA, the paper's 5-cycle formula (eq 30-34; battery energy, case 2 devices)",
+            f"  city {f['city_wh_per_km']:6.1f}  highway {f['highway_wh_per_km']:6.1f}  combined "
+            f"{f['combined_wh_per_km']:6.1f} Wh/km  ({f['combined_mpge']:.1f} MPGe)",
+            "",
+            f"WLTP class 3b, GTR 15 consecutive cycles ({w['test_mass_kg']:.0f} kg, "
+            f"{w['ambient_c']:g} degC)",
+            f"  combined {w['combined_wh_per_km']:6.1f} Wh/km from the wall; PER "
+            f"{w['range_km']:6.1f} km (UBE {w['ube_wh'] / 1000:.2f} kWh / EC_DC "
+            f"{w['ec_dc_wh_per_km']:.1f} Wh/km; break-off after {w['distance_to_break_off_km']:.1f}"
+            f" km, {w['cycles_driven']:.2f} cycles, stop: {w['stop_reason']})",
+            "",
+            f"NEDC, R101 ({n['test_mass_kg']:.0f} kg, {n['ambient_c']:g} degC)",
+            f"  {n['wh_per_km']:6.1f} Wh/km from the wall; range {n['range_km']:6.1f} km "
+            f"({n['cycles_driven']:.2f} cycles, stop: {n['stop_reason']})",
+        ]
+    )

@@ -35,23 +35,45 @@ EPA_CYCLES = ("ftp75", "sc03", "us06", "hwfet")
 
 #: The paper's Table 4 [W h/km].
 PAPER_TABLE4 = {
-    "case1": {"nedc": 130.67, "ftp75": 114.58, "sc03": 111.69, "us06": 191.69, "hwfet": 139.99,
-              "city_running": 118.44, "city_fc": 130.87, "highway_running": 176.30,
-              "highway_fc": 194.81, "combined_fc": 159.6},
-    "case2": {"nedc": 142.66, "ftp75": 130.95, "sc03": 147.42, "us06": 201.93, "hwfet": 146.28,
-              "city_running": 137.52, "city_fc": 151.96, "highway_running": 187.18,
-              "highway_fc": 206.83, "combined_fc": 176.6},
+    "case1": {
+        "nedc": 130.67,
+        "ftp75": 114.58,
+        "sc03": 111.69,
+        "us06": 191.69,
+        "hwfet": 139.99,
+        "city_running": 118.44,
+        "city_fc": 130.87,
+        "highway_running": 176.30,
+        "highway_fc": 194.81,
+        "combined_fc": 159.6,
+    },
+    "case2": {
+        "nedc": 142.66,
+        "ftp75": 130.95,
+        "sc03": 147.42,
+        "us06": 201.93,
+        "hwfet": 146.28,
+        "city_running": 137.52,
+        "city_fc": 151.96,
+        "highway_running": 187.18,
+        "highway_fc": 206.83,
+        "combined_fc": 176.6,
+    },
 }
 #: The published figures the paper's Table 5 compares with [W h/km].
 PAPER_MEASURED = {"nedc": 135.0, "epa": 179.0}
 #: The paper's Table 5 simulation values and errors.
-PAPER_TABLE5 = {"nedc": {"case1": 131.0, "case2": 143.0, "case1_error_pct": -3.0,
-                         "case2_error_pct": 5.9},
-                "epa": {"case1": 158.0, "case2": 176.0, "case1_error_pct": -15.6,
-                        "case2_error_pct": -2.2}}
+PAPER_TABLE5 = {
+    "nedc": {"case1": 131.0, "case2": 143.0, "case1_error_pct": -3.0, "case2_error_pct": 5.9},
+    "epa": {"case1": 158.0, "case2": 176.0, "case1_error_pct": -15.6, "case2_error_pct": -2.2},
+}
 #: The paper's Table 2: (P, I, distance km, W h/km, max error + km/h, max error - km/h).
-PAPER_TABLE2 = [(10.0, 1.0, 11.02, 129.44, 7.15, -8.35), (60.0, 1.0, 11.02, 126.97, 1.36, -1.57),
-                (60.0, 2.0, 11.02, 127.64, 1.42, -1.52), (100.0, 1.0, 11.02, 127.12, 0.86, -0.95)]
+PAPER_TABLE2 = [
+    (10.0, 1.0, 11.02, 129.44, 7.15, -8.35),
+    (60.0, 1.0, 11.02, 126.97, 1.36, -1.57),
+    (60.0, 2.0, 11.02, 127.64, 1.42, -1.52),
+    (100.0, 1.0, 11.02, 127.12, 0.86, -0.95),
+]
 
 NEDC_REPEATS = 2
 NEDC_SOC_START = 1.0
@@ -66,8 +88,9 @@ def at_test_mass(vehicle: Vehicle, test: str) -> Vehicle:
 def nedc_test(vehicle: Vehicle, aux: str | None, dt_s: float = 0.1):
     """The paper's NEDC test (section 3.1.1): two NEDCs from full charge."""
     v = at_test_mass(vehicle, "nedc")
-    return simulate(v, load_cycle("nedc").repeat(NEDC_REPEATS), dt_s=dt_s, aux=aux,
-                    soc_start=NEDC_SOC_START)
+    return simulate(
+        v, load_cycle("nedc").repeat(NEDC_REPEATS), dt_s=dt_s, aux=aux, soc_start=NEDC_SOC_START
+    )
 
 
 def epa_test(vehicle: Vehicle, cycle: str, aux: str | None, dt_s: float = 0.1):
@@ -106,11 +129,16 @@ def table2(vehicle: Vehicle, dt_s: float = 0.1) -> list[dict[str, float]]:
     for p, i, *_ in PAPER_TABLE2:
         v = vehicle.with_overrides({"driver.p_gain": p, "driver.i_gain": i})
         s = nedc_test(v, None, dt_s).summary
-        rows.append({"p": p, "i": i, "distance_km": s["distance_km"],
-                     "wh_per_km": consumption_wh_per_km(s["battery_energy_wh"],
-                                                        s["distance_km"]),
-                     "max_speed_error_pos_kmh": s["max_speed_error_pos_kmh"],
-                     "max_speed_error_neg_kmh": s["max_speed_error_neg_kmh"]})
+        rows.append(
+            {
+                "p": p,
+                "i": i,
+                "distance_km": s["distance_km"],
+                "wh_per_km": consumption_wh_per_km(s["battery_energy_wh"], s["distance_km"]),
+                "max_speed_error_pos_kmh": s["max_speed_error_pos_kmh"],
+                "max_speed_error_neg_kmh": s["max_speed_error_neg_kmh"],
+            }
+        )
     return rows
 
 
@@ -125,12 +153,32 @@ def reproduce(vehicle: Vehicle | str = "bmw-i3-2014-rex", dt_s: float = 0.1) -> 
     """
     v = load_vehicle(vehicle) if not isinstance(vehicle, Vehicle) else vehicle
     t4 = table4(v, dt_s)
-    paper_t2 = [dict(zip(("p", "i", "distance_km", "wh_per_km", "max_speed_error_pos_kmh",
-                          "max_speed_error_neg_kmh"), r, strict=True)) for r in PAPER_TABLE2]
-    return PaperResult({"vehicle": v.name, "table4": t4, "table5": table5(t4),
-                        "table2": table2(v, dt_s),
-                        "paper": {"table4": PAPER_TABLE4, "table5": PAPER_TABLE5,
-                                  "table2": paper_t2}})
+    paper_t2 = [
+        dict(
+            zip(
+                (
+                    "p",
+                    "i",
+                    "distance_km",
+                    "wh_per_km",
+                    "max_speed_error_pos_kmh",
+                    "max_speed_error_neg_kmh",
+                ),
+                r,
+                strict=True,
+            )
+        )
+        for r in PAPER_TABLE2
+    ]
+    return PaperResult(
+        {
+            "vehicle": v.name,
+            "table4": t4,
+            "table5": table5(t4),
+            "table2": table2(v, dt_s),
+            "paper": {"table4": PAPER_TABLE4, "table5": PAPER_TABLE5, "table2": paper_t2},
+        }
+    )
 
 
 def _pct(ours: float, theirs: float) -> str:
@@ -138,10 +186,18 @@ def _pct(ours: float, theirs: float) -> str:
 
 
 #: The rows of Table 4, by key, as the text report names them.
-TABLE4_LABELS = {"nedc": "NEDC (2 x NEDC from full charge)", "ftp75": "FTP-75", "sc03": "SC03",
-                 "us06": "US06", "hwfet": "HWFET", "city_running": "EPA 1/City running FE",
-                 "city_fc": "EPA City FC", "highway_running": "EPA 1/Highway running FE",
-                 "highway_fc": "EPA Highway FC", "combined_fc": "EPA Combined FC"}
+TABLE4_LABELS = {
+    "nedc": "NEDC (2 x NEDC from full charge)",
+    "ftp75": "FTP-75",
+    "sc03": "SC03",
+    "us06": "US06",
+    "hwfet": "HWFET",
+    "city_running": "EPA 1/City running FE",
+    "city_fc": "EPA City FC",
+    "highway_running": "EPA 1/Highway running FE",
+    "highway_fc": "EPA Highway FC",
+    "combined_fc": "EPA Combined FC",
+}
 
 
 @dataclass(eq=False)
@@ -182,8 +238,9 @@ class PaperResult(ReportMapping):
         """The text ``evsim paper`` prints: the tables, ours beside the paper's."""
         return _format_report(self.summary)
 
-    def plot(self, ax: Any = None, *, path: PlotPath | None = None,
-             fmt: str | None = None) -> Figure:
+    def plot(
+        self, ax: Any = None, *, path: PlotPath | None = None, fmt: str | None = None
+    ) -> Figure:
         """Table 4 as bars: evsim beside the paper, for cases 1 and 2.
 
         Parameters
@@ -209,11 +266,23 @@ class PaperResult(ReportMapping):
             a = given_axes(ax, 1)[0]
             fig = a.figure
         x = np.arange(len(df))
-        bars = (("case1", "case 1 evsim", "C0", None), ("case1_paper", "case 1 paper", "C0", "//"),
-                ("case2", "case 2 evsim", "C1", None), ("case2_paper", "case 2 paper", "C1", "//"))
+        bars = (
+            ("case1", "case 1 evsim", "C0", None),
+            ("case1_paper", "case 1 paper", "C0", "//"),
+            ("case2", "case 2 evsim", "C1", None),
+            ("case2_paper", "case 2 paper", "C1", "//"),
+        )
         for i, (col, name, color, hatch) in enumerate(bars):
-            a.bar(x + (i - 1.5) * 0.2, df[col], 0.2, label=name, color=color, hatch=hatch,
-                  alpha=0.6 if hatch else 1.0, edgecolor="0.3")
+            a.bar(
+                x + (i - 1.5) * 0.2,
+                df[col],
+                0.2,
+                label=name,
+                color=color,
+                hatch=hatch,
+                alpha=0.6 if hatch else 1.0,
+                edgecolor="0.3",
+            )
         a.set_xticks(x, df["label"], rotation=30, ha="right", fontsize=8)
         a.set_ylabel("energy consumption [Wh/km]")
         a.legend(loc="upper left", fontsize=8, ncols=2)
@@ -224,8 +293,10 @@ class PaperResult(ReportMapping):
 def _format_report(rep: dict) -> str:
     """Plain-text tables: ours beside the paper's, with the difference in %."""
     lines = [f"Miri, Fotouhi & Ewin (2021) reproduced with evsim, vehicle {rep['vehicle']}", ""]
-    lines.append("Table 4  Energy consumption [Wh/km]      case 1: evsim   paper   diff"
-                 "     | case 2: evsim   paper   diff")
+    lines.append(
+        "Table 4  Energy consumption [Wh/km]      case 1: evsim   paper   diff"
+        "     | case 2: evsim   paper   diff"
+    )
     for key, label in TABLE4_LABELS.items():
         cells = []
         for case in ("case1", "case2"):
@@ -239,14 +310,19 @@ def _format_report(rep: dict) -> str:
             f"  {label:<13s} published {r['measured_wh_per_km']:6.1f}   "
             f"case 1 {r['case1']:6.1f} ({r['case1_error_pct']:+5.1f} %, paper "
             f"{p['case1_error_pct']:+5.1f} %)   case 2 {r['case2']:6.1f} "
-            f"({r['case2_error_pct']:+5.1f} %, paper {p['case2_error_pct']:+5.1f} %)")
-    lines += ["", "Table 2  Driver gains on the NEDC test (case 1)",
-              "     P     I   distance km   Wh/km (paper)      max err + (paper)"
-              "   max err - (paper) km/h"]
+            f"({r['case2_error_pct']:+5.1f} %, paper {p['case2_error_pct']:+5.1f} %)"
+        )
+    lines += [
+        "",
+        "Table 2  Driver gains on the NEDC test (case 1)",
+        "     P     I   distance km   Wh/km (paper)      max err + (paper)"
+        "   max err - (paper) km/h",
+    ]
     for r, p in zip(rep["table2"], PAPER_TABLE2, strict=True):
         lines.append(
             f"  {r['p']:4.0f}  {r['i']:4.0f}   {r['distance_km']:8.2f}    "
             f"{r['wh_per_km']:7.2f} ({p[3]:6.2f})   {r['max_speed_error_pos_kmh']:6.2f} "
-            f"({p[4]:5.2f})      {r['max_speed_error_neg_kmh']:6.2f} ({p[5]:5.2f})")
+            f"({p[4]:5.2f})      {r['max_speed_error_neg_kmh']:6.2f} ({p[5]:5.2f})"
+        )
     lines.append("  (the paper's Table 2 drives one NEDC, 11.02 km; evsim's NEDC test drives two)")
     return "\n".join(lines)

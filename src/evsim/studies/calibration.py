@@ -58,8 +58,10 @@ def _rolling(v: Vehicle, x: float) -> dict[str, Any]:
     if _coast(v):
         cd = v.road_load.coastdown
         assert cd is not None
-        return {"road_load.coastdown.a_lbf": cd.a_lbf * x,
-                "road_load.coastdown.b_lbf_per_mph": cd.b_lbf_per_mph * x}
+        return {
+            "road_load.coastdown.a_lbf": cd.a_lbf * x,
+            "road_load.coastdown.b_lbf_per_mph": cd.b_lbf_per_mph * x,
+        }
     return {"road_load.rolling_base_coefficient": v.road_load.rolling_base_coefficient * x}
 
 
@@ -71,23 +73,59 @@ def _aero(v: Vehicle, x: float) -> dict[str, Any]:
     return {"body.drag_coefficient": v.body.drag_coefficient * x}
 
 
-PARAMETERS: dict[str, Parameter] = {p.name: p for p in (
-    Parameter("base_load_w", "always-on load on the HV battery (auxiliaries.base_load_w)", "W",
-              (0.0, 3000.0), lambda v: v.auxiliaries.base_load_w,
-              lambda v, x: {"auxiliaries.base_load_w": x}),
-    Parameter("rolling_scale", "factor on rolling resistance (coast-down A and B, or the "
-              "paper's C_RR)", "-", (0.5, 2.0), lambda v: 1.0, _rolling),
-    Parameter("aero_scale", "factor on aerodynamic drag (coast-down C, or C_d)", "-",
-              (0.5, 2.0), lambda v: 1.0, _aero),
-    Parameter("loss_scale", "factor on the drive's machine + inverter loss (motor.loss_scale)",
-              "-", (0.2, 3.0), lambda v: v.motor.loss_scale,
-              lambda v, x: {"motor.loss_scale": x}),
-    Parameter("transmission_efficiency", "gearbox efficiency eta_G (transmission.efficiency)",
-              "-", (0.80, 1.0), lambda v: v.transmission.efficiency,
-              lambda v, x: {"transmission.efficiency": x}),
-    Parameter("mass_kg", "vehicle mass (body.mass_kg)", "kg", (500.0, 5000.0),
-              lambda v: v.body.mass_kg, lambda v, x: {"body.mass_kg": x}),
-)}
+PARAMETERS: dict[str, Parameter] = {
+    p.name: p
+    for p in (
+        Parameter(
+            "base_load_w",
+            "always-on load on the HV battery (auxiliaries.base_load_w)",
+            "W",
+            (0.0, 3000.0),
+            lambda v: v.auxiliaries.base_load_w,
+            lambda v, x: {"auxiliaries.base_load_w": x},
+        ),
+        Parameter(
+            "rolling_scale",
+            "factor on rolling resistance (coast-down A and B, or the paper's C_RR)",
+            "-",
+            (0.5, 2.0),
+            lambda v: 1.0,
+            _rolling,
+        ),
+        Parameter(
+            "aero_scale",
+            "factor on aerodynamic drag (coast-down C, or C_d)",
+            "-",
+            (0.5, 2.0),
+            lambda v: 1.0,
+            _aero,
+        ),
+        Parameter(
+            "loss_scale",
+            "factor on the drive's machine + inverter loss (motor.loss_scale)",
+            "-",
+            (0.2, 3.0),
+            lambda v: v.motor.loss_scale,
+            lambda v, x: {"motor.loss_scale": x},
+        ),
+        Parameter(
+            "transmission_efficiency",
+            "gearbox efficiency eta_G (transmission.efficiency)",
+            "-",
+            (0.80, 1.0),
+            lambda v: v.transmission.efficiency,
+            lambda v, x: {"transmission.efficiency": x},
+        ),
+        Parameter(
+            "mass_kg",
+            "vehicle mass (body.mass_kg)",
+            "kg",
+            (500.0, 5000.0),
+            lambda v: v.body.mass_kg,
+            lambda v, x: {"body.mass_kg": x},
+        ),
+    )
+}
 
 
 def parse_params(text: str) -> list[Parameter]:
@@ -98,8 +136,9 @@ def parse_params(text: str) -> list[Parameter]:
     out = []
     for n in names:
         if n not in PARAMETERS:
-            raise EvsimInputError(f"unknown parameter (known: {', '.join(PARAMETERS)})",
-                                  field="--params", value=n)
+            raise EvsimInputError(
+                f"unknown parameter (known: {', '.join(PARAMETERS)})", field="--params", value=n
+            )
         if PARAMETERS[n] in out:
             raise EvsimInputError("parameter named twice", field="--params", value=n)
         out.append(PARAMETERS[n])
@@ -135,29 +174,45 @@ class CalibrationResult:
     def summary(self) -> dict[str, Any]:
         """The figures of ``evsim calibrate --json`` (the command adds ``output``, the file
         written), JSON-ready."""
-        keys = ("file", "distance_km", "measured_battery_energy_wh",
-                "simulated_battery_energy_wh", "error_pct")
+        keys = (
+            "file",
+            "distance_km",
+            "measured_battery_energy_wh",
+            "simulated_battery_energy_wh",
+            "error_pct",
+        )
 
         def rows(cs: list[Comparison]) -> list[dict[str, Any]]:
             return [{k: row[k] for k in keys} for row in (c.row() for c in cs)]
 
-        return json_ready({
-            "vehicle": self.base.name,
-            "parameters": {p.name: {"initial": i, "fitted": v, "unit": p.unit,
-                                    "bounds": list(p.bounds),
-                                    "at_bound": bool(np.isclose(v, p.bounds[0])
-                                                     or np.isclose(v, p.bounds[1]))}
-                           for p, v, i in zip(self.params, self.values, self.initial,
-                                              strict=True)},
-            "fit": {"before": summarise(self.fit_before), "after": summarise(self.fit_after),
-                    "files": rows(self.fit_after)},
-            "holdout": {"before": summarise(self.holdout_before),
-                        "after": summarise(self.holdout_after),
-                        "files": rows(self.holdout_after)},
-            "evaluations": self.evaluations,
-            "converged": self.converged,
-            "message": self.message,
-        })
+        return json_ready(
+            {
+                "vehicle": self.base.name,
+                "parameters": {
+                    p.name: {
+                        "initial": i,
+                        "fitted": v,
+                        "unit": p.unit,
+                        "bounds": list(p.bounds),
+                        "at_bound": bool(np.isclose(v, p.bounds[0]) or np.isclose(v, p.bounds[1])),
+                    }
+                    for p, v, i in zip(self.params, self.values, self.initial, strict=True)
+                },
+                "fit": {
+                    "before": summarise(self.fit_before),
+                    "after": summarise(self.fit_after),
+                    "files": rows(self.fit_after),
+                },
+                "holdout": {
+                    "before": summarise(self.holdout_before),
+                    "after": summarise(self.holdout_after),
+                    "files": rows(self.holdout_after),
+                },
+                "evaluations": self.evaluations,
+                "converged": self.converged,
+                "message": self.message,
+            }
+        )
 
     def _sets(self) -> list[tuple[str, list[Comparison], list[Comparison]]]:
         sets = [("fit", self.fit_before, self.fit_after)]
@@ -172,24 +227,36 @@ class CalibrationResult:
         ``error_after_pct``."""
         import pandas as pd
 
-        rows = [{"file": b.trip.source, "name": b.trip.name, "set": which,
-                 "distance_km": b.trip.distance_km,
-                 "measured_battery_energy_wh": b.measured_wh,
-                 "simulated_before_wh": b.simulated_wh, "simulated_after_wh": a.simulated_wh,
-                 "error_before_pct": b.error_pct, "error_after_pct": a.error_pct}
-                for which, before, after in self._sets()
-                for b, a in zip(before, after, strict=True)]
+        rows = [
+            {
+                "file": b.trip.source,
+                "name": b.trip.name,
+                "set": which,
+                "distance_km": b.trip.distance_km,
+                "measured_battery_energy_wh": b.measured_wh,
+                "simulated_before_wh": b.simulated_wh,
+                "simulated_after_wh": a.simulated_wh,
+                "error_before_pct": b.error_pct,
+                "error_after_pct": a.error_pct,
+            }
+            for which, before, after in self._sets()
+            for b, a in zip(before, after, strict=True)
+        ]
         return pd.DataFrame(rows)
 
     def format(self) -> str:
         """The report ``evsim calibrate`` prints: the parameters fitted, and the tables of
         the files before and after the fit."""
-        lines = [f"{self.base.name}: fitted {', '.join(p.name for p in self.params)} on "
-                 f"{len(self.fit_before)} file(s) ({self.evaluations} evaluations; "
-                 f"{self.message})"]
+        lines = [
+            f"{self.base.name}: fitted {', '.join(p.name for p in self.params)} on "
+            f"{len(self.fit_before)} file(s) ({self.evaluations} evaluations; "
+            f"{self.message})"
+        ]
         for p, v0, v in zip(self.params, self.initial, self.values, strict=True):
-            lines.append(f"  {p.name:<24s}{v0:>12.5g} -> {v:<12.5g} {p.unit:<3s} bounds "
-                         f"[{p.bounds[0]:g}, {p.bounds[1]:g}]")
+            lines.append(
+                f"  {p.name:<24s}{v0:>12.5g} -> {v:<12.5g} {p.unit:<3s} bounds "
+                f"[{p.bounds[0]:g}, {p.bounds[1]:g}]"
+            )
         words = {"fit": "fit files", "holdout": "held-out files"}
         for which, before, after in self._sets():
             for when, comps in (("before", before), ("after", after)):
@@ -197,8 +264,9 @@ class CalibrationResult:
                 lines.append(ValidationResult(self.base.name, comps, title).format())
         return "\n".join(lines)
 
-    def plot(self, ax: Any = None, *, path: PlotPath | None = None,
-             fmt: str | None = None) -> Figure:
+    def plot(
+        self, ax: Any = None, *, path: PlotPath | None = None, fmt: str | None = None
+    ) -> Figure:
         """The battery-energy error of each file before and after the fit, as bars
         (held-out files marked).
 
@@ -225,8 +293,10 @@ class CalibrationResult:
         x = np.arange(len(df))
         a.bar(x - 0.2, df["error_before_pct"], 0.4, label="before")
         a.bar(x + 0.2, df["error_after_pct"], 0.4, label="after")
-        names = [f"{n} (held out)" if w == "holdout" else n
-                 for n, w in zip(df["name"], df["set"], strict=True)]
+        names = [
+            f"{n} (held out)" if w == "holdout" else n
+            for n, w in zip(df["name"], df["set"], strict=True)
+        ]
         a.set_xticks(x, names, rotation=30, ha="right")
         a.axhline(0.0, color="k", lw=0.5)
         a.set_ylabel("battery energy error [%]")
@@ -235,8 +305,13 @@ class CalibrationResult:
         return finish_plot(fig, [a], own, title, path, fmt, dpi=100)
 
 
-def calibrate(base: Vehicle, params: Sequence[Parameter], fit: Sequence[Trip],
-              holdout: Sequence[Trip] = (), opts: RunOptions | None = None) -> CalibrationResult:
+def calibrate(
+    base: Vehicle,
+    params: Sequence[Parameter],
+    fit: Sequence[Trip],
+    holdout: Sequence[Trip] = (),
+    opts: RunOptions | None = None,
+) -> CalibrationResult:
     """Fit ``params`` of ``base`` to the measured battery energy of the ``fit`` trips.
 
     Parameters
@@ -275,17 +350,32 @@ def calibrate(base: Vehicle, params: Sequence[Parameter], fit: Sequence[Trip],
         sim = np.array([c.simulated_wh for c in compare(v, fit, opts)])
         return (sim - measured) / scale
 
-    sol = least_squares(residuals, x0, bounds=(lo, hi), x_scale=np.maximum(np.abs(x0), 1e-3),
-                        diff_step=1e-3, xtol=1e-6, ftol=1e-8, max_nfev=200)
+    sol = least_squares(
+        residuals,
+        x0,
+        bounds=(lo, hi),
+        x_scale=np.maximum(np.abs(x0), 1e-3),
+        diff_step=1e-3,
+        xtol=1e-6,
+        ftol=1e-8,
+        max_nfev=200,
+    )
     values = [float(x) for x in sol.x]
     fitted = base.with_overrides(overrides_for(base, params, values))
     return CalibrationResult(
-        base=base, vehicle=fitted, params=params, values=values,
+        base=base,
+        vehicle=fitted,
+        params=params,
+        values=values,
         initial=[float(x) for x in x0],
-        fit_before=compare(base, fit, opts), fit_after=compare(fitted, fit, opts),
+        fit_before=compare(base, fit, opts),
+        fit_after=compare(fitted, fit, opts),
         holdout_before=compare(base, holdout, opts) if holdout else [],
         holdout_after=compare(fitted, holdout, opts) if holdout else [],
-        evaluations=n_eval, converged=bool(sol.success), message=str(sol.message))
+        evaluations=n_eval,
+        converged=bool(sol.success),
+        message=str(sol.message),
+    )
 
 
 def _nest(overrides: dict[str, Any]) -> dict[str, Any]:
@@ -299,9 +389,13 @@ def _nest(overrides: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
-def calibrated_vehicle_yaml(res: CalibrationResult, base_ref: str,
-                            base_overrides: dict[str, Any], fit_files: Sequence[str],
-                            holdout_files: Sequence[str]) -> str:
+def calibrated_vehicle_yaml(
+    res: CalibrationResult,
+    base_ref: str,
+    base_overrides: dict[str, Any],
+    fit_files: Sequence[str],
+    holdout_files: Sequence[str],
+) -> str:
     """The calibrated vehicle as a YAML text that ``extends`` the starting vehicle.
 
     Parameters
@@ -317,13 +411,18 @@ def calibrated_vehicle_yaml(res: CalibrationResult, base_ref: str,
     ref = base_ref if base_ref in list_presets() else str(Path(base_ref).resolve())
     fitted = overrides_for(res.base, res.params, res.values)
     all_over = {**base_overrides, **fitted}
-    name = res.base.name if res.base.name.endswith("-calibrated") else (
-        f"{res.base.name}-calibrated")
-    data: dict[str, Any] = {"extends": ref, "name": name,
-                            "description": (f"{res.base.name} calibrated by evsim calibrate on "
-                                            f"{len(fit_files)} measured file(s): "
-                                            + ", ".join(p.name for p in res.params)),
-                            "reference": res.base.reference}
+    name = (
+        res.base.name if res.base.name.endswith("-calibrated") else (f"{res.base.name}-calibrated")
+    )
+    data: dict[str, Any] = {
+        "extends": ref,
+        "name": name,
+        "description": (
+            f"{res.base.name} calibrated by evsim calibrate on "
+            f"{len(fit_files)} measured file(s): " + ", ".join(p.name for p in res.params)
+        ),
+        "reference": res.base.reference,
+    }
     data.update(_nest(all_over))
     today = _dt.date.today().isoformat()
     sources = dict(res.base.sources)
@@ -331,26 +430,40 @@ def calibrated_vehicle_yaml(res: CalibrationResult, base_ref: str,
         sources[path] = "set on the evsim calibrate command line"
     for p in res.params:
         for path in p.apply(res.base, 1.0):
-            sources[path] = (f"evsim calibrate ({today}): {p.name} fitted on "
-                             + ", ".join(Path(f).name for f in fit_files))
+            sources[path] = f"evsim calibrate ({today}): {p.name} fitted on " + ", ".join(
+                Path(f).name for f in fit_files
+            )
     data["sources"] = sources
     rep = res.summary
     data["calibration"] = {
         "date": today,
-        "parameters": {k: {"initial": v["initial"], "fitted": v["fitted"], "unit": v["unit"],
-                           "bounds": v["bounds"]} for k, v in rep["parameters"].items()},
+        "parameters": {
+            k: {
+                "initial": v["initial"],
+                "fitted": v["fitted"],
+                "unit": v["unit"],
+                "bounds": v["bounds"],
+            }
+            for k, v in rep["parameters"].items()
+        },
         "fit_files": [str(Path(f).resolve()) for f in fit_files],
         "holdout_files": [str(Path(f).resolve()) for f in holdout_files],
-        "fit_error_pct": {"before": _short(rep["fit"]["before"]),
-                          "after": _short(rep["fit"]["after"])},
-        "holdout_error_pct": {"before": _short(rep["holdout"]["before"]),
-                              "after": _short(rep["holdout"]["after"])},
+        "fit_error_pct": {
+            "before": _short(rep["fit"]["before"]),
+            "after": _short(rep["fit"]["after"]),
+        },
+        "holdout_error_pct": {
+            "before": _short(rep["holdout"]["before"]),
+            "after": _short(rep["holdout"]["after"]),
+        },
         "converged": rep["converged"],
     }
     if res.base.calibration:  # a calibrated vehicle calibrated again: keep its history
         data["calibration"]["previous"] = res.base.calibration
-    header = ("# Calibrated by evsim calibrate: the parameters under 'calibration' were fitted\n"
-              "# to the measured battery energy of the files listed there.\n")
+    header = (
+        "# Calibrated by evsim calibrate: the parameters under 'calibration' were fitted\n"
+        "# to the measured battery energy of the files listed there.\n"
+    )
     return header + yaml.safe_dump(data, sort_keys=False, allow_unicode=True)
 
 

@@ -138,34 +138,36 @@ class RangeResult:
         d = self.distance_km
         wall = s["wall_energy_wh"]
         one = self.cycle.distance_km
-        return json_ready({
-            "vehicle": s["vehicle"],
-            "cycle": self.cycle.name,
-            "dt_s": s["dt_s"],
-            "stop_reason": self.stop_reason,
-            "range_km": d,
-            "range_mi": d * 1000.0 / M_PER_MI,
-            "duration_s": s["duration_s"],
-            "cycles_driven": d / one if one > 0 else None,
-            "soc_start": self.soc_start,
-            "soc_end": self.soc_end,
-            "soc_min": self.soc_min,
-            "battery_energy_wh": s["battery_energy_wh"],
-            "consumption_wh_per_km": s["consumption_wh_per_km"],
-            "usable_energy_wh": self.usable_energy_wh,
-            "used_energy_wh": self.used_energy_wh,
-            "remaining_energy_wh": self.remaining_energy_wh,
-            "battery_losses_wh": self.used_energy_wh - s["battery_energy_wh"],
-            "energy_closure_pct": self.energy_closure_pct,
-            "charger_efficiency": s["charger_efficiency"],
-            "wall_energy_wh": wall,
-            "wall_wh_per_km": wall / d if wall is not None and d > 0 else None,
-            "ambient_c": s["ambient_c"],
-            "aux_devices": s["aux_devices"],
-            "aux_extra_power_w": s["aux_extra_power_w"],
-            "base_load_w": s["base_load_w"],
-            "max_speed_error_kmh": s["max_speed_error_kmh"],
-        })
+        return json_ready(
+            {
+                "vehicle": s["vehicle"],
+                "cycle": self.cycle.name,
+                "dt_s": s["dt_s"],
+                "stop_reason": self.stop_reason,
+                "range_km": d,
+                "range_mi": d * 1000.0 / M_PER_MI,
+                "duration_s": s["duration_s"],
+                "cycles_driven": d / one if one > 0 else None,
+                "soc_start": self.soc_start,
+                "soc_end": self.soc_end,
+                "soc_min": self.soc_min,
+                "battery_energy_wh": s["battery_energy_wh"],
+                "consumption_wh_per_km": s["consumption_wh_per_km"],
+                "usable_energy_wh": self.usable_energy_wh,
+                "used_energy_wh": self.used_energy_wh,
+                "remaining_energy_wh": self.remaining_energy_wh,
+                "battery_losses_wh": self.used_energy_wh - s["battery_energy_wh"],
+                "energy_closure_pct": self.energy_closure_pct,
+                "charger_efficiency": s["charger_efficiency"],
+                "wall_energy_wh": wall,
+                "wall_wh_per_km": wall / d if wall is not None and d > 0 else None,
+                "ambient_c": s["ambient_c"],
+                "aux_devices": s["aux_devices"],
+                "aux_extra_power_w": s["aux_extra_power_w"],
+                "base_load_w": s["base_load_w"],
+                "max_speed_error_kmh": s["max_speed_error_kmh"],
+            }
+        )
 
     def to_pandas(self) -> pd.DataFrame:
         """The run to depletion as a time series, one row per step, indexed by ``time_s``:
@@ -179,12 +181,14 @@ class RangeResult:
         """The range, the energy used and remaining, and why the run stopped, as text (the
         point estimate of ``evsim range``)."""
         s = self.summary
-        place = "on the dynamometer" if self.result.conditions.get("dynamometer") else (
-            "on the road")
+        place = (
+            "on the dynamometer" if self.result.conditions.get("dynamometer") else ("on the road")
+        )
         return "\n".join(range_lines(s, s, place))
 
-    def plot(self, ax: Any = None, *, path: PlotPath | None = None,
-             fmt: str | None = None) -> Figure:
+    def plot(
+        self, ax: Any = None, *, path: PlotPath | None = None, fmt: str | None = None
+    ) -> Figure:
         """SoC against the distance driven, down to the usable minimum.
 
         Parameters
@@ -206,14 +210,15 @@ class RangeResult:
         else:
             a = given_axes(ax, 1)[0]
             fig = a.figure
-        a.plot(_distance_km(self.result), self.result.channel("soc") * 100.0, lw=1.0,
-               label="SoC")
+        a.plot(_distance_km(self.result), self.result.channel("soc") * 100.0, lw=1.0, label="SoC")
         a.axhline(self.soc_min * 100.0, color="C3", ls="--", lw=1.0, label="usable minimum")
         a.set_xlabel("distance driven [km]")
         a.set_ylabel("SoC [%]")
         a.legend(loc="upper right")
-        title = (f"{self.result.vehicle.name} on {self.cycle.name} to depletion: "
-                 f"{self.distance_km:.1f} km, stop: {self.stop_reason}")
+        title = (
+            f"{self.result.vehicle.name} on {self.cycle.name} to depletion: "
+            f"{self.distance_km:.1f} km, stop: {self.stop_reason}"
+        )
         return finish_plot(fig, [a], own, title, path, fmt, dpi=110)
 
 
@@ -223,8 +228,9 @@ def _distance_km(res: Result) -> np.ndarray:
     return np.concatenate([[0.0], np.cumsum(v[:-1])]) * res.dt_s / 1000.0
 
 
-def range_lines(head: Mapping[str, Any], point: Mapping[str, Any],
-                place: str = "on the road") -> list[str]:
+def range_lines(
+    head: Mapping[str, Any], point: Mapping[str, Any], place: str = "on the road"
+) -> list[str]:
     """The text of a range's point estimate: what was driven, the range and the energy.
 
     ``head`` holds ``vehicle``, ``cycle``, ``soc_start``, ``soc_min`` and ``ambient_c``;
@@ -252,8 +258,14 @@ def pack_energy_wh(vehicle: Vehicle, soc_low: float, soc_high: float) -> float:
     (:func:`evsim.physics.battery.stored_energy_wh` on its cell table)."""
     cv = vehicle.compile()
     b = vehicle.battery
-    return stored_energy_wh(cv.tables.cell_soc, cv.tables.cell_ocv_v, soc_low, soc_high,
-                            b.cell_capacity_ah, b.cells_series * b.cells_parallel)
+    return stored_energy_wh(
+        cv.tables.cell_soc,
+        cv.tables.cell_ocv_v,
+        soc_low,
+        soc_high,
+        b.cell_capacity_ah,
+        b.cells_series * b.cells_parallel,
+    )
 
 
 def _check_soc(value: float, field: str) -> float:
@@ -296,15 +308,17 @@ def prepare_depletion(
     soc0 = _check_soc(v.battery.soc_full if o.soc_start is None else o.soc_start, "soc_start")
     smin = _check_soc(v.battery.soc_min if soc_min is None else soc_min, "soc_min")
     if soc0 <= smin:
-        raise EvsimInputError(f"the start SoC must be above the usable minimum ({smin:g})",
-                              field="soc_start", value=soc0)
+        raise EvsimInputError(
+            f"the start SoC must be above the usable minimum ({smin:g})",
+            field="soc_start",
+            value=soc0,
+        )
     if not (isinstance(max_repeats, int) and max_repeats >= 1):
         raise EvsimInputError("must be an integer >= 1", field="max_repeats", value=max_repeats)
     o = o.replace(soc_start=soc0, stop=depletion_stop(smin))
     if repeats is None:
         one = execute(prepare(v, c, o.replace(record="summary")), stop=StopConditions())
-        repeats = repeats_needed(pack_energy_wh(v, smin, soc0), one.battery_energy_wh,
-                                 max_repeats)
+        repeats = repeats_needed(pack_energy_wh(v, smin, soc0), one.battery_energy_wh, max_repeats)
     repeats = min(repeats, max_repeats)
     return prepare(v, c.repeat(repeats), o), c, smin, repeats
 

@@ -126,8 +126,9 @@ def cumulative_km(time_s: np.ndarray, speed_mps: np.ndarray) -> np.ndarray:
     return _cumulative_trapezoid(time_s, speed_mps) / 1000.0
 
 
-def energy_at_distance_wh(route_km: np.ndarray, route_wh: np.ndarray,
-                          at_km: np.ndarray) -> np.ndarray:
+def energy_at_distance_wh(
+    route_km: np.ndarray, route_wh: np.ndarray, at_km: np.ndarray
+) -> np.ndarray:
     """The cumulative energy where the cumulative distance first reaches ``at_km`` [Wh].
 
     ``route_km`` is non-decreasing (it stands still during a stop); the energy is
@@ -141,10 +142,17 @@ def energy_at_distance_wh(route_km: np.ndarray, route_wh: np.ndarray,
     return route_wh[lo] + np.clip(w, 0.0, 1.0) * (route_wh[hi] - route_wh[lo])
 
 
-def history_estimate_wh(route_km: np.ndarray, route_wh: np.ndarray, driven_km: np.ndarray,
-                        used_wh: np.ndarray, remaining_km: np.ndarray,
-                        nominal_wh_per_km: float, *, window_km: float = HISTORY_WINDOW_KM,
-                        min_km: float = HISTORY_MIN_KM) -> np.ndarray:
+def history_estimate_wh(
+    route_km: np.ndarray,
+    route_wh: np.ndarray,
+    driven_km: np.ndarray,
+    used_wh: np.ndarray,
+    remaining_km: np.ndarray,
+    nominal_wh_per_km: float,
+    *,
+    window_km: float = HISTORY_WINDOW_KM,
+    min_km: float = HISTORY_MIN_KM,
+) -> np.ndarray:
     """History-based remaining energy: recent consumption times remaining distance [Wh].
 
     Parameters
@@ -170,17 +178,21 @@ def history_estimate_wh(route_km: np.ndarray, route_wh: np.ndarray, driven_km: n
     """
     driven = np.asarray(driven_km, dtype=np.float64)
     start_km = np.maximum(driven - window_km, 0.0)
-    start_wh = np.where(start_km > 0.0,
-                        energy_at_distance_wh(route_km, route_wh, start_km), 0.0)
+    start_wh = np.where(start_km > 0.0, energy_at_distance_wh(route_km, route_wh, start_km), 0.0)
     span_km = driven - start_km
-    rate = np.divide(np.asarray(used_wh) - start_wh, span_km, out=np.zeros_like(driven),
-                     where=span_km > 0.0)
+    rate = np.divide(
+        np.asarray(used_wh) - start_wh, span_km, out=np.zeros_like(driven), where=span_km > 0.0
+    )
     rate = np.where(driven >= min_km, rate, nominal_wh_per_km)
     return rate * np.asarray(remaining_km)
 
 
-def correction_factor(measured_wh: np.ndarray, modelled_wh: np.ndarray, prior_wh: float,
-                      bounds: tuple[float, float] = CORRECTION_BOUNDS) -> np.ndarray:
+def correction_factor(
+    measured_wh: np.ndarray,
+    modelled_wh: np.ndarray,
+    prior_wh: float,
+    bounds: tuple[float, float] = CORRECTION_BOUNDS,
+) -> np.ndarray:
     """Online correction factor ``k = (E_meas + E0) / (E_model + E0)``, clipped [-].
 
     Parameters
@@ -226,14 +238,16 @@ def headline_mask(elapsed_fraction: np.ndarray, scored: np.ndarray) -> np.ndarra
     return scored & (elapsed_fraction >= lo) & (elapsed_fraction < hi)
 
 
-def check_every(every_s: float, dt_s: float, duration_s: float,
-                field: str = "every_s") -> float:
+def check_every(every_s: float, dt_s: float, duration_s: float, field: str = "every_s") -> float:
     """Check the spacing of the moments [s]: at least a time step, at most the trip."""
     ok = isinstance(every_s, (int, float)) and math.isfinite(every_s)
     if not ok or every_s < dt_s or every_s > duration_s:
-        raise EvsimInputError(f"spacing of the moments must be between the time step "
-                              f"({dt_s:g} s) and the trip's duration ({duration_s:g} s)",
-                              field=field, value=every_s)
+        raise EvsimInputError(
+            f"spacing of the moments must be between the time step "
+            f"({dt_s:g} s) and the trip's duration ({duration_s:g} s)",
+            field=field,
+            value=every_s,
+        )
     return float(every_s)
 
 
@@ -248,8 +262,13 @@ def moment_steps(n_steps: int, dt_s: float, every_s: float) -> np.ndarray:
 # ---------------------------------------------------------------------------- model runs
 
 
-def model_remaining_wh(prep: Prepared, steps: np.ndarray, soc: np.ndarray,
-                       aux_w: np.ndarray, workers: int = DEFAULT_WORKERS) -> np.ndarray:
+def model_remaining_wh(
+    prep: Prepared,
+    steps: np.ndarray,
+    soc: np.ndarray,
+    aux_w: np.ndarray,
+    workers: int = DEFAULT_WORKERS,
+) -> np.ndarray:
     """Battery energy for the rest of the route from each moment, by the model [Wh].
 
     Parameters
@@ -295,8 +314,7 @@ def model_remaining_wh(prep: Prepared, steps: np.ndarray, soc: np.ndarray,
     else:
         # Interleaved shares: the early moments (long runs) spread over all threads.
         with ThreadPoolExecutor(max_workers=workers) as pool:
-            for f in [pool.submit(work, range(w, steps.size, workers))
-                      for w in range(workers)]:
+            for f in [pool.submit(work, range(w, steps.size, workers)) for w in range(workers)]:
                 f.result()
     return result
 
@@ -352,8 +370,7 @@ class OnlineEstimate:
 
     def estimates(self) -> dict[str, np.ndarray]:
         """Each estimator's estimate at each moment [Wh], by name (:data:`ESTIMATORS`)."""
-        return {"history": self.history_wh, "model": self.model_wh,
-                "corrected": self.corrected_wh}
+        return {"history": self.history_wh, "model": self.model_wh, "corrected": self.corrected_wh}
 
     @property
     def scored(self) -> np.ndarray:
@@ -373,8 +390,11 @@ class OnlineEstimate:
         return {name: 100.0 * (est - true) / denom for name, est in self.estimates().items()}
 
     def _bin_index(self) -> np.ndarray:
-        return np.clip(np.searchsorted(BIN_EDGES, self.elapsed_fraction, side="right") - 1,
-                       0, BIN_EDGES.size - 2)
+        return np.clip(
+            np.searchsorted(BIN_EDGES, self.elapsed_fraction, side="right") - 1,
+            0,
+            BIN_EDGES.size - 2,
+        )
 
     def binned_mae(self) -> dict[str, dict[str, float]]:
         """Mean absolute error [%] per elapsed-share bin (``"0-10"`` ... ``"90-100"``),
@@ -397,37 +417,47 @@ class OnlineEstimate:
     def headline_mae(self) -> dict[str, float]:
         """Mean absolute error [%] over the scored moments from 10 % to 90 % of the trip."""
         sel = self.in_headline
-        return {name: float(np.mean(np.abs(err[sel]))) if sel.any() else math.nan
-                for name, err in self.errors_pct().items()}
+        return {
+            name: float(np.mean(np.abs(err[sel]))) if sel.any() else math.nan
+            for name, err in self.errors_pct().items()
+        }
 
     @property
     def summary(self) -> dict[str, Any]:
         """The figures of ``evsim estimate --json``, JSON-ready (a bin without a scored
         moment has a mean |error| of None)."""
         head, bins = self.headline_mae(), self.binned_mae()
-        return json_ready({
-            "vehicle": self.vehicle,
-            "file": self.source,
-            "distance_km": self.distance_km,
-            "measured_battery_energy_wh": self.measured_battery_energy_wh,
-            "every_s": self.every_s,
-            "moments": int(self.time_s.size),
-            "moments_scored": int(np.sum(self.scored)),
-            "moments_in_headline": int(np.sum(self.in_headline)),
-            "moments_scored_by_fraction": self.bin_counts(),
-            "estimators": {name: {"mae_pct_from_10pct": head[name],
-                                  "mae_pct_by_fraction": bins[name]}
-                           for name in ESTIMATORS},
-            "choices": dict(self.choices),
-        })
+        return json_ready(
+            {
+                "vehicle": self.vehicle,
+                "file": self.source,
+                "distance_km": self.distance_km,
+                "measured_battery_energy_wh": self.measured_battery_energy_wh,
+                "every_s": self.every_s,
+                "moments": int(self.time_s.size),
+                "moments_scored": int(np.sum(self.scored)),
+                "moments_in_headline": int(np.sum(self.in_headline)),
+                "moments_scored_by_fraction": self.bin_counts(),
+                "estimators": {
+                    name: {"mae_pct_from_10pct": head[name], "mae_pct_by_fraction": bins[name]}
+                    for name in ESTIMATORS
+                },
+                "choices": dict(self.choices),
+            }
+        )
 
     def to_pandas(self) -> pd.DataFrame:
         """One row per moment, indexed by ``time_s``: elapsed share, truth, estimates,
         correction factor, errors [%] and whether the moment is scored."""
         import pandas as pd
 
-        df = pd.DataFrame({"time_s": self.time_s, "elapsed_fraction": self.elapsed_fraction,
-                           "true_remaining_wh": self.true_remaining_wh})
+        df = pd.DataFrame(
+            {
+                "time_s": self.time_s,
+                "elapsed_fraction": self.elapsed_fraction,
+                "true_remaining_wh": self.true_remaining_wh,
+            }
+        )
         for name, est in self.estimates().items():
             df[f"{name}_wh"] = est
         df["correction"] = self.correction
@@ -440,29 +470,38 @@ class OnlineEstimate:
         """The text ``evsim estimate`` prints: mean absolute error per bin for each
         estimator and the headline."""
         bins, counts, head = self.binned_mae(), self.bin_counts(), self.headline_mae()
-        lines = [f"{self.trip_name} ({self.vehicle}): {self.distance_km:.2f} km, measured "
-                 f"{self.measured_battery_energy_wh:.1f} Wh; {self.time_s.size} moments every "
-                 f"{self.every_s:g} s, {int(np.sum(self.scored))} scored",
-                 "mean |error| of the remaining energy [%] by share of the distance driven:",
-                 f"{'driven %':<10s}" + "".join(f"{n:>11s}" for n in ESTIMATORS)
-                 + f"{'moments':>9s}"]
+        lines = [
+            f"{self.trip_name} ({self.vehicle}): {self.distance_km:.2f} km, measured "
+            f"{self.measured_battery_energy_wh:.1f} Wh; {self.time_s.size} moments every "
+            f"{self.every_s:g} s, {int(np.sum(self.scored))} scored",
+            "mean |error| of the remaining energy [%] by share of the distance driven:",
+            f"{'driven %':<10s}" + "".join(f"{n:>11s}" for n in ESTIMATORS) + f"{'moments':>9s}",
+        ]
 
         def cell(x: float) -> str:
             return f"{x:>11.2f}" if math.isfinite(x) else f"{'-':>11s}"
 
         for label in _bin_labels():
             mark = " *" if label == _bin_labels()[-1] else ""
-            lines.append(f"{label + mark:<10s}" + "".join(cell(bins[n][label])
-                                                          for n in ESTIMATORS)
-                         + f"{counts[label]:>9d}")
-        lines.append(f"{'10-90':<10s}" + "".join(cell(head[n]) for n in ESTIMATORS)
-                     + f"{int(np.sum(self.in_headline)):>9d}   <- from 10 % (headline)")
-        lines.append("* left out of the headline: the remaining energy tends to zero there "
-                     "and % errors blow up")
+            lines.append(
+                f"{label + mark:<10s}"
+                + "".join(cell(bins[n][label]) for n in ESTIMATORS)
+                + f"{counts[label]:>9d}"
+            )
+        lines.append(
+            f"{'10-90':<10s}"
+            + "".join(cell(head[n]) for n in ESTIMATORS)
+            + f"{int(np.sum(self.in_headline)):>9d}   <- from 10 % (headline)"
+        )
+        lines.append(
+            "* left out of the headline: the remaining energy tends to zero there "
+            "and % errors blow up"
+        )
         return "\n".join(lines)
 
-    def plot(self, ax: Any = None, *, path: PlotPath | None = None,
-             fmt: str | None = None) -> Figure:
+    def plot(
+        self, ax: Any = None, *, path: PlotPath | None = None, fmt: str | None = None
+    ) -> Figure:
         """Remaining energy (true and the three estimates) and the absolute % error,
         against the share of the distance driven.
 
@@ -496,8 +535,9 @@ class OnlineEstimate:
             head = self.headline_mae()
             top = 5.0
             for name, err in self.errors_pct().items():
-                axes[1].plot(pct, np.abs(err), lw=0.9,
-                             label=f"{name}: {head[name]:.1f} % from 10 %")
+                axes[1].plot(
+                    pct, np.abs(err), lw=0.9, label=f"{name}: {head[name]:.1f} % from 10 %"
+                )
                 if self.in_headline.any():
                     top = max(top, 1.2 * float(np.nanmax(np.abs(err[self.in_headline]))))
             axes[1].set_ylim(0.0, top)
@@ -509,8 +549,10 @@ class OnlineEstimate:
             a.axvspan(100 * hi, 100.0, color="0.9", zorder=0)
         axes[-1].set_xlabel("share of the trip's distance driven [%]")
         axes[-1].set_xlim(0.0, 100.0)
-        title = (f"{self.trip_name} ({self.vehicle}): remaining energy, estimated online "
-                 "(shaded: outside the headline)")
+        title = (
+            f"{self.trip_name} ({self.vehicle}): remaining energy, estimated online "
+            "(shaded: outside the headline)"
+        )
         return finish_plot(fig, axes, own, title, path, fmt, dpi=100)
 
 
@@ -523,7 +565,7 @@ def _full_run(prep: Prepared, steps: np.ndarray) -> tuple[np.ndarray, float, np.
     out, totals = loop.allocate(prep.inputs.shape[0])
     used, _ = prep.run(out, totals)
     at = np.minimum(steps, used - 1)
-    so_far_wh = np.concatenate([[0.0], np.cumsum(out["battery_power_w"][:used - 1])])[at]
+    so_far_wh = np.concatenate([[0.0], np.cumsum(out["battery_power_w"][: used - 1])])[at]
     km = totals[0]["distance_m"] / 1000.0
     rate = run_energy_wh(totals) / km if km > 0.0 else 0.0
     return so_far_wh * prep.dt_s * WH_PER_J, rate, out["soc"][at].copy()
@@ -535,8 +577,9 @@ def run_energy_wh(totals: np.ndarray) -> float:
     return battery_energy_wh(t["battery_out_j"] / J_PER_WH, t["battery_in_j"] / J_PER_WH)
 
 
-def _choices(dt_s: float, nominal_wh_per_km: float, prior_wh: float,
-             soc_measured: bool) -> dict[str, Any]:
+def _choices(
+    dt_s: float, nominal_wh_per_km: float, prior_wh: float, soc_measured: bool
+) -> dict[str, Any]:
     """The parameters of a replay, for its report."""
     return {
         "dt_s": dt_s,
@@ -554,22 +597,31 @@ def _choices(dt_s: float, nominal_wh_per_km: float, prior_wh: float,
         "min_true_fraction": MIN_TRUE_FRACTION,
         "headline_fraction": list(HEADLINE_RANGE),
         "headline_note": "the last 10 % is left out: the remaining energy tends to zero "
-                         "there and % errors blow up",
+        "there and % errors blow up",
     }
 
 
 def _check_trip(trip: Trip) -> None:
     if trip.battery_power_w is None:
-        raise EvsimInputError("no measured battery power to score the estimates against "
-                              "(need battery_power_w, or battery_voltage_v and "
-                              "battery_current_a)", source=trip.source, field="battery_power_w")
+        raise EvsimInputError(
+            "no measured battery power to score the estimates against "
+            "(need battery_power_w, or battery_voltage_v and "
+            "battery_current_a)",
+            source=trip.source,
+            field="battery_power_w",
+        )
     if trip.distance_km <= 0.0:
-        raise EvsimInputError("the trip covers no distance", source=trip.source,
-                              field="speed_mps")
+        raise EvsimInputError("the trip covers no distance", source=trip.source, field="speed_mps")
 
 
-def replay(vehicle: Vehicle, trip: Trip, opts: RunOptions | None = None,
-           every_s: float = 1.0, *, workers: int = DEFAULT_WORKERS) -> OnlineEstimate:
+def replay(
+    vehicle: Vehicle,
+    trip: Trip,
+    opts: RunOptions | None = None,
+    every_s: float = 1.0,
+    *,
+    workers: int = DEFAULT_WORKERS,
+) -> OnlineEstimate:
     """Replay a measured trip and estimate its remaining energy online.
 
     Parameters
@@ -610,19 +662,37 @@ def replay(vehicle: Vehicle, trip: Trip, opts: RunOptions | None = None,
     total_km, total_wh = float(route_km[-1]), float(route_wh[-1])
     fraction, true_wh = driven_km / total_km, total_wh - used_wh
     if not headline_mask(fraction, scored_mask(true_wh, total_wh)).any():
-        raise EvsimInputError("trip too short to score: no moment between 10 and 90 % of its "
-                              "distance with energy left to use", source=trip.source,
-                              field="time_s", value=trip.duration_s)
+        raise EvsimInputError(
+            "trip too short to score: no moment between 10 and 90 % of its "
+            "distance with energy left to use",
+            source=trip.source,
+            field="time_s",
+            value=trip.duration_s,
+        )
 
     model_so_far_wh, rate_wh_per_km, model_soc = _full_run(prep, steps)
-    history_wh = history_estimate_wh(route_km, route_wh, driven_km, used_wh,
-                                     total_km - driven_km, rate_wh_per_km)
+    history_wh = history_estimate_wh(
+        route_km, route_wh, driven_km, used_wh, total_km - driven_km, rate_wh_per_km
+    )
     soc = model_soc if trip.soc is None else np.interp(t, trip.time_s, trip.soc)
-    aux_w = trailing_mean(prep.inputs["aux_extra_w"], steps,
-                          max(1, round(AUX_HOLD_S / prep.dt_s)))
+    aux_w = trailing_mean(prep.inputs["aux_extra_w"], steps, max(1, round(AUX_HOLD_S / prep.dt_s)))
     model_wh = model_remaining_wh(prep, steps, soc, aux_w, workers)
     prior_wh = max(PRIOR_KM * rate_wh_per_km, 0.0)
     k = correction_factor(used_wh, model_so_far_wh, prior_wh)
-    return OnlineEstimate(trip.name, trip.source, vehicle.name, total_km, total_wh, every_s,
-                          prep.dt_s, t, fraction, true_wh, history_wh, model_wh, model_wh * k,
-                          k, _choices(prep.dt_s, rate_wh_per_km, prior_wh, trip.soc is not None))
+    return OnlineEstimate(
+        trip.name,
+        trip.source,
+        vehicle.name,
+        total_km,
+        total_wh,
+        every_s,
+        prep.dt_s,
+        t,
+        fraction,
+        true_wh,
+        history_wh,
+        model_wh,
+        model_wh * k,
+        k,
+        _choices(prep.dt_s, rate_wh_per_km, prior_wh, trip.soc is not None),
+    )

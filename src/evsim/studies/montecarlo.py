@@ -65,8 +65,12 @@ if TYPE_CHECKING:
 #: Uncertain inputs: name -> how the draw applies, added to the nominal input or as a
 #: factor on it.
 INPUTS: dict[str, str] = {
-    "aux_power_w": "additive", "ambient_c": "additive", "payload_kg": "additive",
-    "rolling_scale": "factor", "speed_scale": "factor", "aggressiveness": "factor",
+    "aux_power_w": "additive",
+    "ambient_c": "additive",
+    "payload_kg": "additive",
+    "rolling_scale": "factor",
+    "speed_scale": "factor",
+    "aggressiveness": "factor",
 }
 #: Moving-average window of the aggressiveness transform [s].
 STYLE_WINDOW_S = 20.0
@@ -94,14 +98,19 @@ class Distribution(BaseModel):
 
     @model_validator(mode="after")
     def _params(self) -> Distribution:
-        need = {"normal": ("mean", "sd"), "lognormal": ("median", "sigma"),
-                "uniform": ("low", "high"), "triangular": ("low", "mode", "high"),
-                "fixed": ("value",)}[self.distribution]
+        need = {
+            "normal": ("mean", "sd"),
+            "lognormal": ("median", "sigma"),
+            "uniform": ("low", "high"),
+            "triangular": ("low", "mode", "high"),
+            "fixed": ("value",),
+        }[self.distribution]
         missing = [k for k in need if getattr(self, k) is None]
         if missing:
             raise ValueError(f"a {self.distribution} distribution needs {', '.join(missing)}")
         if self.distribution in ("uniform", "triangular") and not (
-                self.low <= (self.mode if self.mode is not None else self.low) <= self.high):
+            self.low <= (self.mode if self.mode is not None else self.low) <= self.high
+        ):
             raise ValueError("needs low <= mode <= high")
         if self.min is not None and self.max is not None and self.min > self.max:
             raise ValueError("min exceeds max")
@@ -147,8 +156,11 @@ class Distribution(BaseModel):
         elif d == "uniform":
             x = rng.uniform(self.low, self.high, n)
         elif d == "triangular":
-            x = (rng.triangular(self.low, self.mode, self.high, n) if self.high > self.low
-                 else np.full(n, self.low))
+            x = (
+                rng.triangular(self.low, self.mode, self.high, n)
+                if self.high > self.low
+                else np.full(n, self.low)
+            )
         else:
             x = np.full(n, float(self.value))
         lo = -np.inf if self.min is None else self.min
@@ -188,27 +200,45 @@ def load_uncertainty(path: str | Path | None = None) -> UncertaintySpec:
         except FileNotFoundError:
             raise EvsimInputError("file not found", source=str(p), field="--uncertainty") from None
         except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
-            raise EvsimInputError(f"not a readable YAML file ({type(exc).__name__})",
-                                  source=str(p), field="--uncertainty") from None
+            raise EvsimInputError(
+                f"not a readable YAML file ({type(exc).__name__})",
+                source=str(p),
+                field="--uncertainty",
+            ) from None
         if not isinstance(user, Mapping) or not user:
-            raise EvsimInputError("expected a mapping of input names to distributions",
-                                  source=str(p), field="--uncertainty")
+            raise EvsimInputError(
+                "expected a mapping of input names to distributions",
+                source=str(p),
+                field="--uncertainty",
+            )
         for k, val in user.items():
             if k not in INPUTS:
-                raise EvsimInputError(f"unknown input (expected one of {', '.join(INPUTS)})",
-                                      source=str(p), field=str(k))
+                raise EvsimInputError(
+                    f"unknown input (expected one of {', '.join(INPUTS)})",
+                    source=str(p),
+                    field=str(k),
+                )
             base[k] = val
     try:
         return UncertaintySpec(**base)
     except ValidationError as exc:
         err = exc.errors()[0]
         where = ".".join(str(x) for x in err["loc"])
-        raise EvsimInputError(err["msg"], source=str(path or default_uncertainty_path()),
-                              field=where, value=err.get("input")) from None
+        raise EvsimInputError(
+            err["msg"],
+            source=str(path or default_uncertainty_path()),
+            field=where,
+            value=err.get("input"),
+        ) from None
 
 
-def style_speed_mps(time_s: np.ndarray, speed_mps: np.ndarray, speed_scale: float,
-                    aggressiveness: float, window_s: float = STYLE_WINDOW_S) -> np.ndarray:
+def style_speed_mps(
+    time_s: np.ndarray,
+    speed_mps: np.ndarray,
+    speed_scale: float,
+    aggressiveness: float,
+    window_s: float = STYLE_WINDOW_S,
+) -> np.ndarray:
     """A speed trace driven in another style.
 
     ``v' = s * (v_bar + a * (v - v_bar))``, where ``v_bar`` is the centred moving
@@ -253,8 +283,9 @@ class Scenario:
     repeats: int
     base: Prepared
 
-    def run(self, x: Mapping[str, float], out: np.ndarray, totals: np.ndarray
-            ) -> tuple[float, float, int, str]:
+    def run(
+        self, x: Mapping[str, float], out: np.ndarray, totals: np.ndarray
+    ) -> tuple[float, float, int, str]:
         """Drive to depletion with perturbation ``x`` (totals only: ``out`` is one row);
         returns range [km], terminal energy [W h], steps and the stop reason."""
         c = self.one
@@ -265,15 +296,21 @@ class Scenario:
         amb = min(max(self.ambient_c + x["ambient_c"], lo), hi)
         aux = max(self.aux_power_w + x["aux_power_w"], 0.0)
         cv = self.base.compiled
-        _, inputs, _, _ = build_inputs(self.vehicle, cv, c2, self.dt_s, aux, amb,
-                                       self.cabin_setpoint_c)
+        _, inputs, _, _ = build_inputs(
+            self.vehicle, cv, c2, self.dt_s, aux, amb, self.cabin_setpoint_c
+        )
         inputs["rolling_factor"] *= x["rolling_scale"]
         # the payload is a vehicle variant like any other: a validated override
         heavier = self.vehicle.with_overrides(
-            {"body.mass_kg": self.vehicle.body.mass_kg + x["payload_kg"]})
-        used, reason = self.base.run(out, totals, inputs=inputs,
-                                     params=heavier.compile().params,
-                                     stop=depletion_stop(self.soc_min))
+            {"body.mass_kg": self.vehicle.body.mass_kg + x["payload_kg"]}
+        )
+        used, reason = self.base.run(
+            out,
+            totals,
+            inputs=inputs,
+            params=heavier.compile().params,
+            stop=depletion_stop(self.soc_min),
+        )
         t = totals[0]
         energy_wh = battery_energy_wh(t["battery_out_j"] / J_PER_WH, t["battery_in_j"] / J_PER_WH)
         return float(t["distance_m"] / 1000.0), energy_wh, used, reason
@@ -316,34 +353,50 @@ class RangeDistribution:
         stop reasons, each input's correlation with the range and the wall time."""
         mi = 1000.0 / M_PER_MI
         p10, p50, p90 = (self.percentile(q) for q in (10, 50, 90))
-        cons = np.divide(self.energy_wh, self.range_km, out=np.full_like(self.energy_wh, np.nan),
-                         where=self.range_km > 0)
+        cons = np.divide(
+            self.energy_wh,
+            self.range_km,
+            out=np.full_like(self.energy_wh, np.nan),
+            where=self.range_km > 0,
+        )
         reasons = {r: self.stop_reasons.count(r) for r in sorted(set(self.stop_reasons))}
-        return json_ready({
-            "vehicle": self.vehicle,
-            "cycle": self.cycle,
-            "soc_start": self.soc_start,
-            "soc_min": self.soc_min,
-            "dt_s": self.dt_s,
-            "samples": int(self.range_km.size),
-            "seed": self.seed,
-            "point": self.point,
-            "range_km": {"point": self.point_km, "p10": p10, "p50": p50, "p90": p90,
-                         "mean": float(np.mean(self.range_km)) if self.range_km.size else None,
-                         "sd": float(np.std(self.range_km)) if self.range_km.size else None},
-            "range_mi": {"point": self.point_km * mi, "p10": p10 * mi, "p50": p50 * mi,
-                         "p90": p90 * mi},
-            "consumption_wh_per_km": {
-                "point": self.point["consumption_wh_per_km"],
-                "p10": float(np.nanpercentile(cons, 10)) if cons.size else None,
-                "p50": float(np.nanpercentile(cons, 50)) if cons.size else None,
-                "p90": float(np.nanpercentile(cons, 90)) if cons.size else None},
-            "stop_reasons": reasons,
-            "sensitivity": self.sensitivity() if self.range_km.size > 1 else {},
-            "wall_time_s": self.wall_time_s,
-            "distributions": self.spec.model_dump(exclude_none=True),
-            **self.extras,
-        })
+        return json_ready(
+            {
+                "vehicle": self.vehicle,
+                "cycle": self.cycle,
+                "soc_start": self.soc_start,
+                "soc_min": self.soc_min,
+                "dt_s": self.dt_s,
+                "samples": int(self.range_km.size),
+                "seed": self.seed,
+                "point": self.point,
+                "range_km": {
+                    "point": self.point_km,
+                    "p10": p10,
+                    "p50": p50,
+                    "p90": p90,
+                    "mean": float(np.mean(self.range_km)) if self.range_km.size else None,
+                    "sd": float(np.std(self.range_km)) if self.range_km.size else None,
+                },
+                "range_mi": {
+                    "point": self.point_km * mi,
+                    "p10": p10 * mi,
+                    "p50": p50 * mi,
+                    "p90": p90 * mi,
+                },
+                "consumption_wh_per_km": {
+                    "point": self.point["consumption_wh_per_km"],
+                    "p10": float(np.nanpercentile(cons, 10)) if cons.size else None,
+                    "p50": float(np.nanpercentile(cons, 50)) if cons.size else None,
+                    "p90": float(np.nanpercentile(cons, 90)) if cons.size else None,
+                },
+                "stop_reasons": reasons,
+                "sensitivity": self.sensitivity() if self.range_km.size > 1 else {},
+                "wall_time_s": self.wall_time_s,
+                "distributions": self.spec.model_dump(exclude_none=True),
+                **self.extras,
+            }
+        )
 
     def format(self) -> str:
         """The text ``evsim range`` prints: the point estimate, the band and the wall time."""
@@ -351,9 +404,11 @@ class RangeDistribution:
         r = s["range_km"]
         lines = range_lines(s, s["point"])
         if s["samples"]:
-            lines.append(f"  Monte Carlo     {s['samples']} samples (seed {s['seed']}): P10 "
-                         f"{r['p10']:.1f}  P50 {r['p50']:.1f}  P90 {r['p90']:.1f} km;  mean "
-                         f"{r['mean']:.1f}, sd {r['sd']:.1f} km")
+            lines.append(
+                f"  Monte Carlo     {s['samples']} samples (seed {s['seed']}): P10 "
+                f"{r['p10']:.1f}  P50 {r['p50']:.1f}  P90 {r['p90']:.1f} km;  mean "
+                f"{r['mean']:.1f}, sd {r['sd']:.1f} km"
+            )
         lines.append(f"  wall time       {s['wall_time_s']:.2f} s, threads: {s['workers']}")
         return "\n".join(lines)
 
@@ -366,8 +421,9 @@ class RangeDistribution:
             out[name] = float(np.corrcoef(x, self.range_km)[0, 1]) if ok else None
         return out
 
-    def plot(self, ax: Any = None, *, path: PlotPath | None = None,
-             fmt: str | None = None) -> Figure:
+    def plot(
+        self, ax: Any = None, *, path: PlotPath | None = None, fmt: str | None = None
+    ) -> Figure:
         """Histogram of the sampled ranges with the point estimate and P10/P50/P90, and
         the correlation of each input with the range.
 
@@ -387,15 +443,20 @@ class RangeDistribution:
         ax, path = plot_target(ax, path)
         own = ax is None
         if own:
-            fig, axes = new_figure(1, 2, figsize=(11, 4.2),
-                                   gridspec_kw={"width_ratios": [1.6, 1.0]})
+            fig, axes = new_figure(
+                1, 2, figsize=(11, 4.2), gridspec_kw={"width_ratios": [1.6, 1.0]}
+            )
         else:
             axes = given_axes(ax, 2)
             fig = axes[0].figure
         a0 = axes[0]
         if self.range_km.size:
-            a0.hist(self.range_km, bins=min(40, max(5, self.range_km.size // 10)),
-                    color="0.75", edgecolor="0.4")
+            a0.hist(
+                self.range_km,
+                bins=min(40, max(5, self.range_km.size // 10)),
+                color="0.75",
+                edgecolor="0.4",
+            )
             for q, ls in ((10, ":"), (50, "--"), (90, ":")):
                 a0.axvline(self.percentile(q), color="k", ls=ls, lw=1.0, label=f"P{q}")
         a0.axvline(self.point_km, color="C3", lw=1.5, label="point estimate")
@@ -471,11 +532,13 @@ def range_uncertainty(
     # sample that needs more is run again with twice as many).
     passes = det.distance_km / max(one.distance_km, 1e-9)
     reps = int(min(max(math.ceil(1.3 * passes) + 1, 2), MAX_REPEATS))
-    prep, _, _, _ = prepare_depletion(v, one, o.replace(soc_start=det.soc_start), soc_min=smin,
-                                      repeats=reps)
+    prep, _, _, _ = prepare_depletion(
+        v, one, o.replace(soc_start=det.soc_start), soc_min=smin, repeats=reps
+    )
     setpoint = None if o.hvac == "off" else o.cabin_setpoint_c
-    sc = Scenario(v, one, prep.soc_start, smin, prep.dt_s, float(o.aux_power_w), amb,
-                  setpoint, reps, prep)
+    sc = Scenario(
+        v, one, prep.soc_start, smin, prep.dt_s, float(o.aux_power_w), amb, setpoint, reps, prep
+    )
     rng = np.random.default_rng(seed)
     draws = {n: getattr(spec, n).sample(rng, samples) for n in INPUTS}
     rows = [{n: float(draws[n][i]) for n in INPUTS} for i in range(samples)]
@@ -503,12 +566,24 @@ def range_uncertainty(
             results[i] = r
     done = [r for r in results if r is not None]
     return RangeDistribution(
-        vehicle=v.name, cycle=one.name, soc_start=prep.soc_start, soc_min=smin,
-        dt_s=prep.dt_s, point=det.summary, samples=draws,
-        range_km=np.array([r[0] for r in done]), energy_wh=np.array([r[1] for r in done]),
-        stop_reasons=[r[3] for r in done], spec=spec, seed=seed,
+        vehicle=v.name,
+        cycle=one.name,
+        soc_start=prep.soc_start,
+        soc_min=smin,
+        dt_s=prep.dt_s,
+        point=det.summary,
+        samples=draws,
+        range_km=np.array([r[0] for r in done]),
+        energy_wh=np.array([r[1] for r in done]),
+        stop_reasons=[r[3] for r in done],
+        spec=spec,
+        seed=seed,
         wall_time_s=time.perf_counter() - t0,
-        extras={"ambient_c": det.summary["ambient_c"], "aux_extra_power_w": float(o.aux_power_w),
-                "aux_devices": list(prep.devices), "cabin_setpoint_c": setpoint,
-                "workers": n_workers})
-
+        extras={
+            "ambient_c": det.summary["ambient_c"],
+            "aux_extra_power_w": float(o.aux_power_w),
+            "aux_devices": list(prep.devices),
+            "cabin_setpoint_c": setpoint,
+            "workers": n_workers,
+        },
+    )

@@ -87,8 +87,11 @@ class Comparison:
             "ambient_c": amb if amb is not None else r.conditions.get("ambient_c"),
             "mass_kg": r.vehicle.body.mass_kg,
             "extra_payload_kg": t.meta.get("extra_payload_kg"),
-            "measured_aux_energy_wh": (None if t.aux_power_w is None else
-                                       float(np.trapezoid(t.aux_power_w, t.time_s) / J_PER_WH)),
+            "measured_aux_energy_wh": (
+                None
+                if t.aux_power_w is None
+                else float(np.trapezoid(t.aux_power_w, t.time_s) / J_PER_WH)
+            ),
             "hvac_energy_wh": r.hvac_energy_wh,
             "wall_energy_wh": r.wall_energy_wh,
             "max_speed_error_kmh": float(np.max(np.abs(r.speed_error_kmh))),
@@ -116,23 +119,26 @@ class Comparison:
                 return np.full(ts.size, np.nan)
             return np.interp(ts, t.time_s, np.asarray(values, dtype=np.float64)) * scale
 
-        df = pd.DataFrame({
-            "time_s": ts,
-            "speed_kmh_measured": measured(t.speed_mps, MPS_TO_KMH),
-            "speed_kmh_simulated": r.channel("speed_mps") * MPS_TO_KMH,
-            "battery_power_w_measured": measured(t.battery_power_w),
-            "battery_power_w_simulated": r.channel("battery_power_w"),
-            "soc_measured": measured(t.soc),
-            "soc_simulated": r.channel("soc"),
-        })
+        df = pd.DataFrame(
+            {
+                "time_s": ts,
+                "speed_kmh_measured": measured(t.speed_mps, MPS_TO_KMH),
+                "speed_kmh_simulated": r.channel("speed_mps") * MPS_TO_KMH,
+                "battery_power_w_measured": measured(t.battery_power_w),
+                "battery_power_w_simulated": r.channel("battery_power_w"),
+                "soc_measured": measured(t.soc),
+                "soc_simulated": r.channel("soc"),
+            }
+        )
         return df.set_index("time_s")
 
     def format(self) -> str:
         """This file's line of the ``evsim validate`` table, with its header and summary."""
         return _table([self])
 
-    def plot(self, ax: Any = None, *, path: PlotPath | None = None,
-             fmt: str | None = None) -> Figure:
+    def plot(
+        self, ax: Any = None, *, path: PlotPath | None = None, fmt: str | None = None
+    ) -> Figure:
         """Overlay of measured and simulated speed, battery power and SoC.
 
         Parameters
@@ -157,28 +163,31 @@ class Comparison:
             fig = axes[0].figure
         t, r = self.trip, self.result
         axes[0].plot(t.time_s, t.speed_mps * MPS_TO_KMH, lw=0.9, label="measured")
-        axes[0].plot(r.time_s, r.channel("speed_mps") * MPS_TO_KMH, lw=0.9, ls="--",
-                     label="simulated")
+        axes[0].plot(
+            r.time_s, r.channel("speed_mps") * MPS_TO_KMH, lw=0.9, ls="--", label="simulated"
+        )
         axes[0].set_ylabel("speed [km/h]")
         axes[0].legend(loc="upper right")
         if len(axes) > 1:
             if t.battery_power_w is not None:
                 axes[1].plot(t.time_s, t.battery_power_w / 1e3, lw=0.6, label="measured")
-            axes[1].plot(r.time_s, r.channel("battery_power_w") / 1e3, lw=0.6, alpha=0.8,
-                         label="simulated")
+            axes[1].plot(
+                r.time_s, r.channel("battery_power_w") / 1e3, lw=0.6, alpha=0.8, label="simulated"
+            )
             axes[1].axhline(0.0, color="k", lw=0.4)
             axes[1].set_ylabel("battery power [kW]")
             axes[1].legend(loc="upper right")
         if len(axes) > 2:
             if t.soc is not None:
                 axes[2].plot(t.time_s, t.soc * 100.0, lw=0.9, label="measured (BMS)")
-            axes[2].plot(r.time_s, r.channel("soc") * 100.0, lw=0.9, ls="--",
-                         label="simulated")
+            axes[2].plot(r.time_s, r.channel("soc") * 100.0, lw=0.9, ls="--", label="simulated")
             axes[2].set_ylabel("SoC [%]")
             axes[2].legend(loc="upper right")
         axes[-1].set_xlabel("time [s]")
-        title = (f"{t.name} ({r.vehicle.name}): measured {self.measured_wh:.0f} Wh, "
-                 f"simulated {self.simulated_wh:.0f} Wh ({self.error_pct:+.1f} %)")
+        title = (
+            f"{t.name} ({r.vehicle.name}): measured {self.measured_wh:.0f} Wh, "
+            f"simulated {self.simulated_wh:.0f} Wh ({self.error_pct:+.1f} %)"
+        )
         return finish_plot(fig, axes, own, title, path, fmt, dpi=100)
 
 
@@ -188,9 +197,12 @@ def load_trips(files: Iterable[str | Path], phases: Sequence[int] | None = None)
     for f in files:
         trip = read_trip(f, phases=list(phases) if phases else None)
         if trip.battery_power_w is None:
-            raise EvsimInputError("no measured battery power to validate against (need "
-                                  "battery_power_w, or battery_voltage_v and battery_current_a)",
-                                  source=str(f), field="battery_power_w")
+            raise EvsimInputError(
+                "no measured battery power to validate against (need "
+                "battery_power_w, or battery_voltage_v and battery_current_a)",
+                source=str(f),
+                field="battery_power_w",
+            )
         trips.append(trip)
     return trips
 
@@ -221,8 +233,9 @@ def simulate_trip(vehicle: Vehicle, trip: Trip, opts: RunOptions | None = None) 
     return execute(prepare_trip(vehicle, trip, opts))
 
 
-def compare(vehicle: Vehicle, trips: Iterable[Trip],
-            opts: RunOptions | None = None) -> list[Comparison]:
+def compare(
+    vehicle: Vehicle, trips: Iterable[Trip], opts: RunOptions | None = None
+) -> list[Comparison]:
     """Simulate every trip and pair it with its measurement."""
     return [Comparison(t, simulate_trip(vehicle, t, opts)) for t in trips]
 
@@ -278,9 +291,13 @@ class ValidationResult:
     def summary(self) -> dict[str, Any]:
         """The figures of ``evsim validate --json``: ``vehicle``, ``files`` (each file's
         :meth:`Comparison.row`) and ``summary`` (:func:`summarise`), JSON-ready."""
-        return json_ready({"vehicle": self.vehicle,
-                           "files": [c.row() for c in self.comparisons],
-                           "summary": summarise(self.comparisons)})
+        return json_ready(
+            {
+                "vehicle": self.vehicle,
+                "files": [c.row() for c in self.comparisons],
+                "summary": summarise(self.comparisons),
+            }
+        )
 
     def to_pandas(self) -> pd.DataFrame:
         """One row per file, the columns of :meth:`Comparison.row` (``file``, ``name``,
@@ -292,12 +309,16 @@ class ValidationResult:
 
     def format(self) -> str:
         """The table ``evsim validate`` prints: a line per file, then the summary."""
-        title = (f"{self.vehicle}: simulated against measured battery energy"
-                 if self.title is None else self.title)
+        title = (
+            f"{self.vehicle}: simulated against measured battery energy"
+            if self.title is None
+            else self.title
+        )
         return _table(self.comparisons, title)
 
-    def plot(self, ax: Any = None, *, path: PlotPath | None = None,
-             fmt: str | None = None) -> Figure:
+    def plot(
+        self, ax: Any = None, *, path: PlotPath | None = None, fmt: str | None = None
+    ) -> Figure:
         """Measured and simulated battery energy per file, as bars, with the error in %.
 
         Parameters
@@ -326,33 +347,48 @@ class ValidationResult:
         a.bar(x - 0.2, meas, 0.4, label="measured")
         a.bar(x + 0.2, sim, 0.4, label="simulated")
         for i, c in enumerate(self.comparisons):
-            a.annotate(f"{c.error_pct:+.1f} %", (x[i] + 0.2, max(sim[i], 0.0)),
-                       ha="center", va="bottom", fontsize=8)
+            a.annotate(
+                f"{c.error_pct:+.1f} %",
+                (x[i] + 0.2, max(sim[i], 0.0)),
+                ha="center",
+                va="bottom",
+                fontsize=8,
+            )
         a.set_xticks(x, [c.trip.name for c in self.comparisons], rotation=30, ha="right")
         a.axhline(0.0, color="k", lw=0.5)
         a.set_ylabel("battery energy [Wh]")
         a.legend(loc="upper left")
-        return finish_plot(fig, [a], own, f"{self.vehicle}: measured against simulated",
-                           path, fmt, dpi=100)
+        return finish_plot(
+            fig, [a], own, f"{self.vehicle}: measured against simulated", path, fmt, dpi=100
+        )
 
 
 def _table(comparisons: Sequence[Comparison], title: str = "") -> str:
     """A plain-text table of the comparisons and their summary."""
     lines = [title] if title else []
-    lines.append(f"{'file':<28s}{'km':>8s}{'meas Wh':>10s}{'sim Wh':>10s}{'meas Wh/km':>12s}"
-                 f"{'sim Wh/km':>11s}{'error %':>9s}")
+    lines.append(
+        f"{'file':<28s}{'km':>8s}{'meas Wh':>10s}{'sim Wh':>10s}{'meas Wh/km':>12s}"
+        f"{'sim Wh/km':>11s}{'error %':>9s}"
+    )
     for c in comparisons:
         r = c.row()
         name = c.trip.name + (f" [{','.join(map(str, r['phases']))}]" if r["phases"] else "")
-        per_km = (f"{r['measured_wh_per_km']:>12.1f}{r['simulated_wh_per_km']:>11.1f}"
-                  if r["distance_km"] > 0 else f"{'-':>12s}{'-':>11s}")
-        lines.append(f"{name[:27]:<28s}{r['distance_km']:>8.2f}"
-                     f"{r['measured_battery_energy_wh']:>10.1f}"
-                     f"{r['simulated_battery_energy_wh']:>10.1f}{per_km}{r['error_pct']:>+9.2f}")
+        per_km = (
+            f"{r['measured_wh_per_km']:>12.1f}{r['simulated_wh_per_km']:>11.1f}"
+            if r["distance_km"] > 0
+            else f"{'-':>12s}{'-':>11s}"
+        )
+        lines.append(
+            f"{name[:27]:<28s}{r['distance_km']:>8.2f}"
+            f"{r['measured_battery_energy_wh']:>10.1f}"
+            f"{r['simulated_battery_energy_wh']:>10.1f}{per_km}{r['error_pct']:>+9.2f}"
+        )
     s = summarise(comparisons)
     if s["n"]:
-        lines.append(f"{s['n']} file(s): mean error {s['mean_error_pct']:+.2f} %, mean |error| "
-                     f"{s['mean_abs_error_pct']:.2f} %, median |error| "
-                     f"{s['median_abs_error_pct']:.2f} %, worst {s['worst_error_pct']:+.2f} % "
-                     f"({Path(s['worst_file']).name})")
+        lines.append(
+            f"{s['n']} file(s): mean error {s['mean_error_pct']:+.2f} %, mean |error| "
+            f"{s['mean_abs_error_pct']:.2f} %, median |error| "
+            f"{s['median_abs_error_pct']:.2f} %, worst {s['worst_error_pct']:+.2f} % "
+            f"({Path(s['worst_file']).name})"
+        )
     return "\n".join(lines)

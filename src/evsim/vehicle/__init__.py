@@ -51,12 +51,35 @@ if TYPE_CHECKING:
     )
 
 _WHERE = {
-    **dict.fromkeys(("Auxiliaries", "Battery", "Body", "Charger", "Coastdown", "Driver",
-                     "Environment", "Hvac", "Motor", "Regen", "RoadLoad", "Transmission",
-                     "Vehicle"), "schema"),
+    **dict.fromkeys(
+        (
+            "Auxiliaries",
+            "Battery",
+            "Body",
+            "Charger",
+            "Coastdown",
+            "Driver",
+            "Environment",
+            "Hvac",
+            "Motor",
+            "Regen",
+            "RoadLoad",
+            "Transmission",
+            "Vehicle",
+        ),
+        "schema",
+    ),
     **dict.fromkeys(("list_presets", "load_vehicle"), "loading"),
-    **dict.fromkeys(("EfficiencyMap", "read_cell_table", "read_efficiency_map",
-                     "read_no_load_loss", "read_resistance_temperature"), "components"),
+    **dict.fromkeys(
+        (
+            "EfficiencyMap",
+            "read_cell_table",
+            "read_efficiency_map",
+            "read_no_load_loss",
+            "read_resistance_temperature",
+        ),
+        "components",
+    ),
     "CompiledVehicle": "compile",
 }
 

@@ -44,8 +44,9 @@ class CompiledVehicle:
         """Cell resistance multiplier at a temperature (piecewise Arrhenius)."""
         if self.resistance_temperature_c.size < 2:
             return np.ones_like(np.asarray(temperature_c, dtype=np.float64))
-        return resistance_temperature_factor(temperature_c, self.resistance_temperature_c,
-                                             self.resistance_factor)
+        return resistance_temperature_factor(
+            temperature_c, self.resistance_temperature_c, self.resistance_factor
+        )
 
 
 def _compile(v: Vehicle) -> CompiledVehicle:
@@ -61,49 +62,82 @@ def _compile(v: Vehicle) -> CompiledVehicle:
         nl_w, nl_loss = _cached(read_no_load_loss, v.resolve(v.motor.no_load_loss_table))
     coast = rl.coastdown if rl.model == "coastdown" else None
     if coast is not None and coast.includes_drive_no_load_loss and not v.motor.no_load_loss_table:
-        raise EvsimInputError("road_load.coastdown.includes_drive_no_load_loss needs "
-                              "motor.no_load_loss_table", source=v.origin,
-                              field="motor.no_load_loss_table")
-    a_n, b_n, c_n = (coastdown_si_from_lbf(coast.a_lbf, coast.b_lbf_per_mph, coast.c_lbf_per_mph2)
-                     if coast is not None else (0.0, 0.0, 0.0))
+        raise EvsimInputError(
+            "road_load.coastdown.includes_drive_no_load_loss needs motor.no_load_loss_table",
+            source=v.origin,
+            field="motor.no_load_loss_table",
+        )
+    a_n, b_n, c_n = (
+        coastdown_si_from_lbf(coast.a_lbf, coast.b_lbf_per_mph, coast.c_lbf_per_mph2)
+        if coast is not None
+        else (0.0, 0.0, 0.0)
+    )
     params = record(
         PARAMS,
-        mass_kg=b.mass_kg, rotating_inertia_factor=b.rotating_inertia_factor,
-        drag_coefficient=b.drag_coefficient, frontal_area_m2=b.frontal_area_m2,
-        adhesion_coefficient=b.adhesion_coefficient, wheel_radius_m=b.wheel_radius_m,
-        gravity_mps2=env.gravity_mps2, wind_speed_mps=env.wind_speed_mps,
+        mass_kg=b.mass_kg,
+        rotating_inertia_factor=b.rotating_inertia_factor,
+        drag_coefficient=b.drag_coefficient,
+        frontal_area_m2=b.frontal_area_m2,
+        adhesion_coefficient=b.adhesion_coefficient,
+        wheel_radius_m=b.wheel_radius_m,
+        gravity_mps2=env.gravity_mps2,
+        wind_speed_mps=env.wind_speed_mps,
         rolling_base_coefficient=rl.rolling_base_coefficient,
         rolling_speed_scale_mps=rl.rolling_speed_scale_mps,
-        coastdown=coast is not None, coastdown_a_n=a_n, coastdown_b_n_per_mps=b_n,
+        coastdown=coast is not None,
+        coastdown_a_n=a_n,
+        coastdown_b_n_per_mps=b_n,
         coastdown_c_n_per_mps2=c_n,
-        coastdown_air_density_kgpm3=(coast.reference_air_density_kgpm3 if coast is not None
-                                     else 0.0),
+        coastdown_air_density_kgpm3=(
+            coast.reference_air_density_kgpm3 if coast is not None else 0.0
+        ),
         no_load_in_road_load=coast is not None and coast.includes_drive_no_load_loss,
-        gear_ratio=v.transmission.gear_ratio, gear_efficiency=v.transmission.efficiency,
-        max_torque_nm=v.motor.max_torque_nm, max_power_w=v.motor.max_power_w,
-        max_speed_radps=radps_from_rpm(v.motor.max_speed_rpm), loss_scale=v.motor.loss_scale,
-        maps_share_grid=(np.array_equal(mm.torque_nm, im.torque_nm)
-                         and np.array_equal(mm.speed_radps, im.speed_radps)),
+        gear_ratio=v.transmission.gear_ratio,
+        gear_efficiency=v.transmission.efficiency,
+        max_torque_nm=v.motor.max_torque_nm,
+        max_power_w=v.motor.max_power_w,
+        max_speed_radps=radps_from_rpm(v.motor.max_speed_rpm),
+        loss_scale=v.motor.loss_scale,
+        maps_share_grid=(
+            np.array_equal(mm.torque_nm, im.torque_nm)
+            and np.array_equal(mm.speed_radps, im.speed_radps)
+        ),
         # 55 kW at the wheels is about 53 kW at the motor (section 2.2.2, eq 20)
-        regen_max_power_motor_w=motor_power_regen_w(v.regen.max_power_at_wheels_w,
-                                                    v.transmission.efficiency),
-        regen_speed_off_kmh=v.regen.speed_off_kmh, regen_speed_full_kmh=v.regen.speed_full_kmh,
+        regen_max_power_motor_w=motor_power_regen_w(
+            v.regen.max_power_at_wheels_w, v.transmission.efficiency
+        ),
+        regen_speed_off_kmh=v.regen.speed_off_kmh,
+        regen_speed_full_kmh=v.regen.speed_full_kmh,
         regen_max_deceleration_mps2=v.regen.max_deceleration_g * env.gravity_mps2,
         regen_max_soc=v.regen.max_soc,
-        p_gain=v.driver.p_gain, i_gain=v.driver.i_gain,
-        cells_series=bat.cells_series, cells_parallel=bat.cells_parallel,
-        cell_capacity_ah=bat.cell_capacity_ah, cell_voltage_min_v=bat.cell_voltage_min_v,
+        p_gain=v.driver.p_gain,
+        i_gain=v.driver.i_gain,
+        cells_series=bat.cells_series,
+        cells_parallel=bat.cells_parallel,
+        cell_capacity_ah=bat.cell_capacity_ah,
+        cell_voltage_min_v=bat.cell_voltage_min_v,
         cell_voltage_max_v=bat.cell_voltage_max_v,
         coulombic_efficiency=bat.coulombic_efficiency,
-        dcdc_efficiency=aux.dcdc_efficiency, lv_battery_efficiency=aux.lv_battery_efficiency,
+        dcdc_efficiency=aux.dcdc_efficiency,
+        lv_battery_efficiency=aux.lv_battery_efficiency,
         base_load_w=aux.base_load_w,
     )
-    tables = Tables(mm.torque_nm, mm.speed_radps, mm.efficiency, im.torque_nm, im.speed_radps,
-                    im.efficiency, nl_w, nl_loss, soc,
-                    *(np.ascontiguousarray(cell[:, j]) for j in range(cell.shape[1])))
+    tables = Tables(
+        mm.torque_nm,
+        mm.speed_radps,
+        mm.efficiency,
+        im.torque_nm,
+        im.speed_radps,
+        im.efficiency,
+        nl_w,
+        nl_loss,
+        soc,
+        *(np.ascontiguousarray(cell[:, j]) for j in range(cell.shape[1])),
+    )
     rt_c, rt_f = np.zeros(1), np.ones(1)
     if bat.resistance_temperature_table:
-        rt_c, rt_f = _cached(read_resistance_temperature,
-                             v.resolve(bat.resistance_temperature_table))
+        rt_c, rt_f = _cached(
+            read_resistance_temperature, v.resolve(bat.resistance_temperature_table)
+        )
         rt_f = rt_f / float(np.interp(bat.reference_temperature_c, rt_c, rt_f))
     return CompiledVehicle(params, tables, rt_c, rt_f)

@@ -40,8 +40,7 @@ def read_efficiency_map(path: Path) -> EfficiencyMap:
         torques = table.columns[0]
         speeds = np.array([float(c) for c in table.header[1:]])
         eff = np.ascontiguousarray(table.columns[1:].T)
-        if (_grid_ok(torques) and _grid_ok(speeds)
-                and not np.any((eff <= 0.0) | (eff > 1.0))):
+        if _grid_ok(torques) and _grid_ok(speeds) and not np.any((eff <= 0.0) | (eff > 1.0)):
             return EfficiencyMap(torques, radps_from_rpm(speeds), eff)
     return _read_efficiency_map_pandas(path)
 
@@ -92,16 +91,19 @@ def _grid_ok(grid: np.ndarray) -> bool:
     return grid.size >= 2 and bool(np.all(np.isfinite(grid))) and bool(np.all(np.diff(grid) > 0))
 
 
-def _mean_by_temperature(soc: np.ndarray, temperature_c: np.ndarray, r_ohm: np.ndarray
-                         ) -> tuple[np.ndarray, np.ndarray] | None:
+def _mean_by_temperature(
+    soc: np.ndarray, temperature_c: np.ndarray, r_ohm: np.ndarray
+) -> tuple[np.ndarray, np.ndarray] | None:
     """The temperatures (ascending) and the mean resistance over SoC 10..90 % at each,
     by an exactly rounded sum; None when fewer than two temperatures have such rows."""
     mid = (soc >= 0.1 - 1e-9) & (soc <= 0.9 + 1e-9)
     temps = np.unique(temperature_c[mid])
     if temps.size < 2:
         return None
-    means = [math.fsum(r_ohm[mid & (temperature_c == t)]) / np.count_nonzero(
-        mid & (temperature_c == t)) for t in temps]
+    means = [
+        math.fsum(r_ohm[mid & (temperature_c == t)]) / np.count_nonzero(mid & (temperature_c == t))
+        for t in temps
+    ]
     return temps, np.array(means, dtype=np.float64)
 
 
@@ -127,9 +129,12 @@ def _read_efficiency_map_pandas(path: Path) -> EfficiencyMap:
     bad = ~np.isfinite(eff) | (eff <= 0.0) | (eff > 1.0)
     if bad.any():
         i, j = np.argwhere(bad)[0]
-        raise EvsimInputError("efficiency must be in (0, 1]", source=src,
-                              field=f"torque {torques[i]:g} Nm, speed {speeds[j]:g} rpm",
-                              value=float(eff[i, j]))
+        raise EvsimInputError(
+            "efficiency must be in (0, 1]",
+            source=src,
+            field=f"torque {torques[i]:g} Nm, speed {speeds[j]:g} rpm",
+            value=float(eff[i, j]),
+        )
     return EfficiencyMap(torques, radps_from_rpm(speeds), np.ascontiguousarray(eff))
 
 
@@ -148,8 +153,12 @@ def _read_cell_table_pandas(path: Path) -> tuple[np.ndarray, np.ndarray]:
         vals = pd.to_numeric(df[c], errors="coerce").to_numpy(dtype=np.float64)
         bad = ~np.isfinite(vals) | ((vals <= 0.0) if c != "soc" else (vals < 0.0))
         if bad.any():
-            raise EvsimInputError("must be a finite positive number", source=src, field=c,
-                                  value=df[c].iloc[int(np.argmax(bad))])
+            raise EvsimInputError(
+                "must be a finite positive number",
+                source=src,
+                field=c,
+                value=df[c].iloc[int(np.argmax(bad))],
+            )
     soc = check_grid(df["soc"].to_numpy(dtype=np.float64), source=src, field="soc")
     return soc, np.ascontiguousarray(df[cols].to_numpy(dtype=np.float64))
 
@@ -168,8 +177,12 @@ def _read_no_load_loss_pandas(path: Path) -> tuple[np.ndarray, np.ndarray]:
         vals = pd.to_numeric(df[c], errors="coerce").to_numpy(dtype=np.float64)
         bad = ~np.isfinite(vals) | (vals < 0.0)
         if bad.any():
-            raise EvsimInputError("must be a finite number >= 0", source=src, field=c,
-                                  value=df[c].iloc[int(np.argmax(bad))])
+            raise EvsimInputError(
+                "must be a finite number >= 0",
+                source=src,
+                field=c,
+                value=df[c].iloc[int(np.argmax(bad))],
+            )
     rpm = check_grid(df["speed_rpm"].to_numpy(dtype=np.float64), source=src, field="speed_rpm")
     return radps_from_rpm(rpm), df["loss_w"].to_numpy(dtype=np.float64)
 
@@ -190,11 +203,14 @@ def _read_resistance_temperature_pandas(path: Path) -> tuple[np.ndarray, np.ndar
             raise EvsimInputError("non-numeric value", source=src, field=c)
     if (df["r_dch_ohm"] <= 0).any():
         raise EvsimInputError("resistance must be > 0", source=src, field="r_dch_ohm")
-    means = _mean_by_temperature(*(pd.to_numeric(df[c]).to_numpy(dtype=np.float64)
-                                   for c in ("soc", "temperature_c", "r_dch_ohm")))
+    means = _mean_by_temperature(
+        *(
+            pd.to_numeric(df[c]).to_numpy(dtype=np.float64)
+            for c in ("soc", "temperature_c", "r_dch_ohm")
+        )
+    )
     if means is None:
-        raise EvsimInputError("need at least two temperatures", source=src,
-                              field="temperature_c")
+        raise EvsimInputError("need at least two temperatures", source=src, field="temperature_c")
     return means
 
 

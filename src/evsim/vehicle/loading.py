@@ -61,7 +61,9 @@ def load_vehicle(name_or_path: str | Path, overrides: dict[str, Any] | None = No
     else:
         raise EvsimInputError(
             f"unknown vehicle: not a preset ({', '.join(list_presets())}) nor a file",
-            source=s, field="vehicle")
+            source=s,
+            field="vehicle",
+        )
     data = _read_vehicle_file(path, source)
     if isinstance(data, dict) and "extends" in data:
         base_ref = str(data.pop("extends"))
@@ -96,8 +98,11 @@ def _deep_merge(base: dict, top: dict) -> dict:
     """``top`` laid over ``base``; nested mappings merge, other values replace."""
     out = dict(base)
     for k, v in top.items():
-        if isinstance(v, dict) and isinstance(out.get(k), dict) and k not in ("case2",
-                                                                              "calibration"):
+        if (
+            isinstance(v, dict)
+            and isinstance(out.get(k), dict)
+            and k not in ("case2", "calibration")
+        ):
             out[k] = _deep_merge(out[k], v)
         else:
             out[k] = v

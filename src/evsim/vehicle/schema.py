@@ -160,8 +160,9 @@ class Battery(_Section):
         if self.cell_voltage_max_v <= self.cell_voltage_min_v:
             raise ValueError("battery.cell_voltage_max_v must exceed battery.cell_voltage_min_v")
         if self.soc_full <= self.soc_min:
-            raise ValueError(f"battery.soc_full ({self.soc_full}) must exceed battery.soc_min "
-                             f"({self.soc_min})")
+            raise ValueError(
+                f"battery.soc_full ({self.soc_full}) must exceed battery.soc_min ({self.soc_min})"
+            )
         return self
 
 
@@ -279,8 +280,12 @@ class Vehicle(_Section):
         for n in names:
             if n not in self.auxiliaries.devices_w:
                 known = ", ".join(sorted(self.auxiliaries.devices_w))
-                raise EvsimInputError(f"unknown auxiliary device (known: {known})",
-                                      source=self._origin, field="aux", value=n)
+                raise EvsimInputError(
+                    f"unknown auxiliary device (known: {known})",
+                    source=self._origin,
+                    field="aux",
+                    value=n,
+                )
             total += self.auxiliaries.devices_w[n]
         return total
 
@@ -289,9 +294,12 @@ class Vehicle(_Section):
         sets = self.auxiliaries.case2
         key = cycle_name if cycle_name in sets else "default"
         if key not in sets:
-            raise EvsimInputError("no case2 device set for this cycle and no 'default' set",
-                                  source=self._origin, field="auxiliaries.case2",
-                                  value=cycle_name)
+            raise EvsimInputError(
+                "no case2 device set for this cycle and no 'default' set",
+                source=self._origin,
+                field="auxiliaries.case2",
+                value=cycle_name,
+            )
         return list(sets[key])
 
     def with_overrides(self, overrides: dict[str, Any]) -> Vehicle:
@@ -322,8 +330,12 @@ def _set_dotted(data: dict, path: str, value: Any, *, source: str) -> None:
     node: Any = data
     for i, k in enumerate(keys[:-1]):
         if not isinstance(node, dict) or k not in node:
-            raise EvsimInputError("no such vehicle parameter", source=source, field=path,
-                                  value=".".join(keys[: i + 1]))
+            raise EvsimInputError(
+                "no such vehicle parameter",
+                source=source,
+                field=path,
+                value=".".join(keys[: i + 1]),
+            )
         if node[k] is None:
             node[k] = {}
         node = node[k]
@@ -332,8 +344,7 @@ def _set_dotted(data: dict, path: str, value: Any, *, source: str) -> None:
         raise EvsimInputError("no such vehicle parameter", source=source, field=path)
     mapping_sections = {"test_mass_kg", "devices_w", "case2", "sources", "coastdown"}
     if last not in node and (len(keys) < 2 or keys[-2] not in mapping_sections):
-        raise EvsimInputError("no such vehicle parameter", source=source, field=path,
-                              value=value)
+        raise EvsimInputError("no such vehicle parameter", source=source, field=path, value=value)
     node[last] = value
 
 

@@ -1,4 +1,4 @@
-"""Lookup tables as flat arrays, and the one interpolation routine the kernel uses.
+"""Lookup tables as flat arrays, and the interpolation routines the compiled loop uses.
 
 Every map of the model (torque envelope, efficiency maps, cell parameters vs SoC)
 is a grid of breakpoints plus values. Interpolation is linear (bilinear in 2-D)

@@ -2,7 +2,7 @@
 
 Each function implements one equation of Miri, Fotouhi & Ewin (2021) [1]_, takes
 explicit SI parameters whose names carry their units, and is compiled with numba
-so that the simulation kernel and the Python API call the very same code.
+so that the compiled loop and the Python API call the very same code.
 
 =====================  ==========================================  ===========
 module                 block of Figure 1                           equations

@@ -318,7 +318,7 @@ class Vehicle(_Section):
         return _validate(data, source=self._origin, base_dir=self._base_dir)
 
     def compile(self) -> CompiledVehicle:
-        """Flat arrays for the kernel (lookup tables loaded and checked)."""
+        """The parameter record and tables the compiled loop reads (tables loaded and checked)."""
         from .compile import _compile  # the compiled side (numba) loads when it is needed
 
         return _compile(self)

@@ -1,4 +1,4 @@
-"""Lookup tables: clamped linear interpolation (find_interval, interp1, interp1_col),
+"""Lookup tables: clamped linear interpolation (find_interval, interp1, interp_at),
 clamped bilinear interpolation (interp2) and the grid check (check_grid).
 """
 
@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from evsim.core.tables import check_grid, find_interval, interp1, interp1_col, interp2
+from evsim.core.tables import check_grid, find_interval, interp1, interp2, interp_at
 from evsim.errors import EvsimInputError
 
 GRID = np.array([0.0, 1.0, 2.0, 4.0])
@@ -50,12 +50,31 @@ def test_interp1(x, expected):
     assert interp1(GRID, VALUES, x) == expected  # exact: dyadic weights, integer values
 
 
-def test_interp1_col():
-    # two columns on GRID; row interval (2, 0.5): col 1 -> (7 + 9)/2 = 8
-    table = np.array([[1.0, 3.0], [2.0, 5.0], [4.0, 7.0], [8.0, 9.0]])
-    assert interp1_col(GRID, table, 2, 0.5, 1) == 8.0
-    # col 0 at (0, 0.25): 1*0.75 + 2*0.25 = 1.25
-    assert interp1_col(GRID, table, 0, 0.25, 0) == 1.25
+def test_interp_at_a_known_interval():
+    # two quantities on one grid, read at one found interval: (2, 0.5) -> (7 + 9)/2 = 8
+    # and (0, 0.25) -> 1*0.75 + 2*0.25 = 1.25 (exact: dyadic weights)
+    a = np.array([1.0, 2.0, 4.0, 8.0])
+    b = np.array([3.0, 5.0, 7.0, 9.0])
+    assert interp_at(b, 2, 0.5) == 8.0
+    assert interp_at(a, 0, 0.25) == 1.25
+    # the same as interpolating each on its own
+    i, w = find_interval(GRID, 0.7 * GRID[1] + 0.3 * GRID[2])
+    assert interp_at(a, i, w) == interp1(GRID, a, 0.7 * GRID[1] + 0.3 * GRID[2])
+
+
+def test_the_evenly_spaced_guess_finds_the_binary_search_interval():
+    # find_interval guesses the interval as if the grid were even, then checks it: on
+    # uneven and even grids alike the result is the unique i with g[i] <= x < g[i+1]
+    rng = np.random.default_rng(3)
+    for grid in (
+        np.cumsum(rng.uniform(0.1, 3.0, 40)),
+        np.arange(0.0, 50.0, 2.5),
+        np.arange(0.0, 50.0, 2.5) * np.pi / 30.0,
+    ):
+        for x in np.concatenate([grid[1:-1], rng.uniform(grid[0], grid[-1], 500)]):
+            i, w = find_interval(grid, x)
+            assert grid[i] <= x < grid[i + 1]
+            assert w == (x - grid[i]) / (grid[i + 1] - grid[i])
 
 
 X2 = np.array([0.0, 1.0])

@@ -11,13 +11,8 @@ from __future__ import annotations
 
 from numba import njit
 
-compiled = njit(cache=True, _nrt=False, error_model="numpy")
+compiled = njit(cache=True, _nrt=False)
 """Decorator of the step functions and table lookups."""
-
-inlined = njit(cache=True, _nrt=False, inline="always", error_model="numpy")
-"""Decorator of the step helpers called at more than one place of a step: inlined into
-numba's IR, so that LLVM sees one body (a real call, with its tuple returned through
-memory, costs more than these functions do)."""
 
 compiled_loop = njit(cache=True, nogil=True, _nrt=False)
 """Decorator of the loop: it also releases the GIL, so runs go in parallel on threads."""

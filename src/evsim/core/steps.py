@@ -81,7 +81,7 @@ from ..physics.transmission import (
     wheel_power_traction_w,
 )
 from ..units import MPS_TO_KMH
-from .compiled import compiled, inlined
+from .compiled import compiled
 from .tables import find_interval, interp1, interp_at, interp_grid
 
 CUTBACK_TRIES = 3
@@ -324,7 +324,7 @@ def road_step(p, inp, speed_mps: float) -> tuple[float, float, float]:
 
 
 # ---- transmission and dynamics: the new speed -------------------------------------------
-@inlined
+@compiled
 def advance(p, row, f_roll: float, dt_s: float) -> tuple[float, float, float, float, float]:
     """Tractive force (eq 21) and acceleration (eq 26) over the step, from the torque,
     brake and resisting forces in ``row`` and the rolling resistance ``f_roll``.
@@ -368,7 +368,7 @@ def advance(p, row, f_roll: float, dt_s: float) -> tuple[float, float, float, fl
     return accel, v_next, f_t, f_roll, f_fric
 
 
-@inlined
+@compiled
 def beyond_limits(
     torque_nm: float, p_el: float, p_aux: float, p_max: float, p_min: float
 ) -> tuple[bool, bool]:
@@ -409,7 +409,7 @@ def cut_back(
     return 1.0
 
 
-@inlined
+@compiled
 def drive_at_mean_speed(p, tb, row, eta: float, speed_next_mps: float) -> tuple[float, float]:
     """The drive's shaft and DC power [W] over the step, at its mean speed."""
     w_avg = motor_speed_radps(

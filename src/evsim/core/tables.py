@@ -9,10 +9,11 @@ never extrapolated. Grids must be strictly increasing.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from .compiled import compiled
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def find_interval(grid: np.ndarray, x: float) -> tuple[int, float]:
     """Index ``i`` and weight ``w`` so that ``x ~ (1-w)*grid[i] + w*grid[i+1]``.
 
@@ -40,14 +41,14 @@ def find_interval(grid: np.ndarray, x: float) -> tuple[int, float]:
     return lo, (x - grid[lo]) / (grid[lo + 1] - grid[lo])
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def interp1(grid: np.ndarray, values: np.ndarray, x: float) -> float:
     """Clamped linear interpolation of ``values`` (1-D) on ``grid`` at ``x``."""
     i, w = find_interval(grid, x)
     return values[i] * (1.0 - w) + values[i + 1] * w
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def interp_at(values: np.ndarray, i: int, w: float) -> float:
     """``values`` (1-D) at a known interval ``(i, w)`` of their grid (:func:`find_interval`).
 
@@ -57,13 +58,7 @@ def interp_at(values: np.ndarray, i: int, w: float) -> float:
     return values[i] * (1.0 - w) + values[i + 1] * w
 
 
-@njit(cache=True, _nrt=False)
-def interp1_col(grid: np.ndarray, table: np.ndarray, i: int, w: float, col: int) -> float:
-    """Column ``col`` of a 2-D ``table`` (rows on ``grid``) at a known interval ``(i, w)``."""
-    return table[i, col] * (1.0 - w) + table[i + 1, col] * w
-
-
-@njit(cache=True, _nrt=False)
+@compiled
 def interp_grid(values: np.ndarray, i: int, wx: float, j: int, wy: float) -> float:
     """Bilinear interpolation of ``values[ix, iy]`` at known intervals ``(i, wx)`` and
     ``(j, wy)`` of its two grids (:func:`find_interval`)."""
@@ -79,7 +74,7 @@ def interp_grid(values: np.ndarray, i: int, wx: float, j: int, wy: float) -> flo
     )
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def interp2(
     x_grid: np.ndarray, y_grid: np.ndarray, values: np.ndarray, x: float, y: float
 ) -> float:

@@ -107,6 +107,26 @@ def new_figure(
     return fig, fig.subplots(nrows, ncols, **kwargs)
 
 
+def open_plot(
+    ax: Any, path: PlotPath | None, nrows: int = 1, ncols: int = 1, **kwargs: Any
+) -> tuple[Figure, list[Axes], bool, PlotPath | None]:
+    """The figure and Axes a ``plot()`` draws into, whether the figure is its own, and
+    the path to save to.
+
+    With ``ax`` None: a new figure of ``nrows`` x ``ncols`` panels (:func:`new_figure`,
+    ``kwargs`` to it). Else the caller's Axes (:func:`given_axes`: one, or a sequence of
+    up to that many panels) and their figure. A file name in place of ``ax`` is taken as
+    ``path`` (:func:`plot_target`).
+    """
+    ax, path = plot_target(ax, path)
+    if ax is None:
+        fig, made = new_figure(nrows, ncols, **kwargs)
+        axes = list(made.flat) if hasattr(made, "flat") else [made]
+        return fig, axes, True, path
+    axes = given_axes(ax, nrows * ncols)
+    return axes[0].figure, axes, False, path
+
+
 def plot_target(ax: Any, path: PlotPath | None) -> tuple[Any, PlotPath | None]:
     """``(ax, path)`` of a ``plot()`` call: a file name given in place of the Axes
     (``result.plot("out.png")``) is the path to save to."""

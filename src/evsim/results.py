@@ -13,7 +13,7 @@ import numpy as np
 from .core.layouts import CHANNELS
 from .errors import EvsimInputError
 from .physics.energy import battery_energy_wh, consumption_wh_per_km
-from .protocol import PlotPath, finish_plot, given_axes, json_ready, new_figure, plot_target
+from .protocol import PlotPath, finish_plot, json_ready, open_plot
 from .units import J_PER_WH, MPS_TO_KMH
 
 if TYPE_CHECKING:
@@ -303,13 +303,7 @@ class Result:
         matplotlib.figure.Figure
             The figure drawn into (the caller's, when ``ax`` is given).
         """
-        ax, path = plot_target(ax, path)
-        own = ax is None
-        if own:
-            fig, axes = new_figure(3, 1, figsize=(10, 7.5), sharex=True)
-        else:
-            axes = given_axes(ax, 3)
-            fig = axes[0].figure
+        fig, axes, own, path = open_plot(ax, path, 3, 1, figsize=(10, 7.5), sharex=True)
         t = self.time_s
         axes[0].plot(t, self.channel("speed_ref_mps") * MPS_TO_KMH, label="reference", lw=1.0)
         axes[0].plot(t, self.channel("speed_mps") * MPS_TO_KMH, label="simulated", lw=1.0, ls="--")

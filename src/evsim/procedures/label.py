@@ -37,7 +37,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from ..errors import EvsimInputError
-from ..protocol import PlotPath, ReportMapping, finish_plot, given_axes, new_figure, plot_target
+from ..protocol import PlotPath, ReportMapping, finish_plot, open_plot
 from ..studies.depletion import RangeResult, range_to_depletion
 from ..units import M_PER_MI, kwh_per_mi
 from ..vehicle.loading import load_vehicle
@@ -312,14 +312,8 @@ class LabelResult(ReportMapping):
         -------
         matplotlib.figure.Figure
         """
-        ax, path = plot_target(ax, path)
         df = self.to_pandas()
-        own = ax is None
-        if own:
-            fig, a = new_figure(figsize=(8, 4.5))
-        else:
-            a = given_axes(ax, 1)[0]
-            fig = a.figure
+        fig, (a,), own, path = open_plot(ax, path, figsize=(8, 4.5))
         bars = a.bar(df["test"], df["label_wh_per_km"], color="C0")
         a.bar_label(bars, labels=[f"{r:.0f} km" for r in df["label_range_km"]], fontsize=8)
         a.set_ylabel("consumption from the wall [Wh/km]")

@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING, Any
 
 from ..cycles import load_cycle
 from ..physics.energy import consumption_wh_per_km
-from ..protocol import PlotPath, ReportMapping, finish_plot, given_axes, new_figure, plot_target
+from ..protocol import PlotPath, ReportMapping, finish_plot, open_plot
 from ..simulation import simulate
 from ..vehicle.loading import load_vehicle
 from ..vehicle.schema import Vehicle
@@ -257,14 +257,8 @@ class PaperResult(ReportMapping):
         """
         import numpy as np
 
-        ax, path = plot_target(ax, path)
         df = self.to_pandas()
-        own = ax is None
-        if own:
-            fig, a = new_figure(figsize=(11, 4.8))
-        else:
-            a = given_axes(ax, 1)[0]
-            fig = a.figure
+        fig, (a,), own, path = open_plot(ax, path, figsize=(11, 4.8))
         x = np.arange(len(df))
         bars = (
             ("case1", "case 1 evsim", "C0", None),

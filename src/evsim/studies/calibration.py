@@ -23,7 +23,7 @@ import yaml
 
 from ..errors import EvsimInputError
 from ..io import Trip
-from ..protocol import PlotPath, finish_plot, given_axes, json_ready, new_figure, plot_target
+from ..protocol import PlotPath, finish_plot, json_ready, open_plot
 from ..simulation import RunOptions
 from ..vehicle.loading import list_presets
 from ..vehicle.schema import Vehicle
@@ -282,14 +282,8 @@ class CalibrationResult:
         -------
         matplotlib.figure.Figure
         """
-        ax, path = plot_target(ax, path)
         df = self.to_pandas()
-        own = ax is None
-        if own:
-            fig, a = new_figure(figsize=(max(6.0, 1.2 * len(df) + 3.0), 4.5))
-        else:
-            a = given_axes(ax, 1)[0]
-            fig = a.figure
+        fig, (a,), own, path = open_plot(ax, path, figsize=(max(6.0, 1.2 * len(df) + 3.0), 4.5))
         x = np.arange(len(df))
         a.bar(x - 0.2, df["error_before_pct"], 0.4, label="before")
         a.bar(x + 0.2, df["error_after_pct"], 0.4, label="after")

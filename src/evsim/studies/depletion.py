@@ -35,7 +35,7 @@ import numpy as np
 from ..cycles import Cycle, load_cycle
 from ..errors import EvsimInputError
 from ..physics.battery import stored_energy_wh
-from ..protocol import PlotPath, finish_plot, given_axes, json_ready, new_figure, plot_target
+from ..protocol import PlotPath, finish_plot, json_ready, open_plot
 from ..results import Result
 from ..simulation import (
     Prepared,
@@ -203,13 +203,7 @@ class RangeResult:
         -------
         matplotlib.figure.Figure
         """
-        ax, path = plot_target(ax, path)
-        own = ax is None
-        if own:
-            fig, a = new_figure(figsize=(9, 4.5))
-        else:
-            a = given_axes(ax, 1)[0]
-            fig = a.figure
+        fig, (a,), own, path = open_plot(ax, path, figsize=(9, 4.5))
         a.plot(_distance_km(self.result), self.result.channel("soc") * 100.0, lw=1.0, label="SoC")
         a.axhline(self.soc_min * 100.0, color="C3", ls="--", lw=1.0, label="usable minimum")
         a.set_xlabel("distance driven [km]")

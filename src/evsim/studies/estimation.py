@@ -70,7 +70,7 @@ from ..core import loop
 from ..errors import EvsimInputError
 from ..io import Trip
 from ..physics.energy import battery_energy_wh
-from ..protocol import PlotPath, finish_plot, given_axes, json_ready, new_figure, plot_target
+from ..protocol import PlotPath, finish_plot, json_ready, open_plot
 from ..simulation import RunOptions
 from ..units import J_PER_WH, WH_PER_J
 from ..vehicle.schema import Vehicle
@@ -518,13 +518,7 @@ class OnlineEstimate:
         -------
         matplotlib.figure.Figure
         """
-        ax, path = plot_target(ax, path)
-        own = ax is None
-        if own:
-            fig, axes = new_figure(2, 1, figsize=(10, 7), sharex=True)
-        else:
-            axes = given_axes(ax, 2)
-            fig = axes[0].figure
+        fig, axes, own, path = open_plot(ax, path, 2, 1, figsize=(10, 7), sharex=True)
         pct = self.elapsed_fraction * 100.0
         axes[0].plot(pct, self.true_remaining_wh / 1e3, color="k", lw=1.6, label="true")
         for name, est in self.estimates().items():

@@ -45,7 +45,7 @@ from ..core import loop
 from ..cycles import Cycle
 from ..errors import EvsimInputError
 from ..physics.energy import battery_energy_wh
-from ..protocol import PlotPath, finish_plot, given_axes, json_ready, new_figure, plot_target
+from ..protocol import PlotPath, finish_plot, json_ready, open_plot
 from ..simulation import AMBIENT_RANGE_C, Prepared, RunOptions, build_inputs, run_options
 from ..units import J_PER_WH, M_PER_MI
 from ..vehicle.loading import load_vehicle
@@ -440,15 +440,9 @@ class RangeDistribution:
         -------
         matplotlib.figure.Figure
         """
-        ax, path = plot_target(ax, path)
-        own = ax is None
-        if own:
-            fig, axes = new_figure(
-                1, 2, figsize=(11, 4.2), gridspec_kw={"width_ratios": [1.6, 1.0]}
-            )
-        else:
-            axes = given_axes(ax, 2)
-            fig = axes[0].figure
+        fig, axes, own, path = open_plot(
+            ax, path, 1, 2, figsize=(11, 4.2), gridspec_kw={"width_ratios": [1.6, 1.0]}
+        )
         a0 = axes[0]
         if self.range_km.size:
             a0.hist(

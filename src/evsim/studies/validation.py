@@ -25,7 +25,7 @@ import numpy as np
 
 from ..errors import EvsimInputError
 from ..io import Trip, read_trip
-from ..protocol import PlotPath, finish_plot, given_axes, json_ready, new_figure, plot_target
+from ..protocol import PlotPath, finish_plot, json_ready, open_plot
 from ..results import Result
 from ..simulation import Prepared, RunOptions, execute, prepare
 from ..units import J_PER_WH, MPS_TO_KMH
@@ -154,13 +154,7 @@ class Comparison:
         -------
         matplotlib.figure.Figure
         """
-        ax, path = plot_target(ax, path)
-        own = ax is None
-        if own:
-            fig, axes = new_figure(3, 1, figsize=(11, 8), sharex=True)
-        else:
-            axes = given_axes(ax, 3)
-            fig = axes[0].figure
+        fig, axes, own, path = open_plot(ax, path, 3, 1, figsize=(11, 8), sharex=True)
         t, r = self.trip, self.result
         axes[0].plot(t.time_s, t.speed_mps * MPS_TO_KMH, lw=0.9, label="measured")
         axes[0].plot(
@@ -333,14 +327,8 @@ class ValidationResult:
         -------
         matplotlib.figure.Figure
         """
-        ax, path = plot_target(ax, path)
-        own = ax is None
         n = len(self.comparisons)
-        if own:
-            fig, a = new_figure(figsize=(max(6.0, 1.2 * n + 3.0), 4.5))
-        else:
-            a = given_axes(ax, 1)[0]
-            fig = a.figure
+        fig, (a,), own, path = open_plot(ax, path, figsize=(max(6.0, 1.2 * n + 3.0), 4.5))
         x = np.arange(n)
         meas = [c.measured_wh for c in self.comparisons]
         sim = [c.simulated_wh for c in self.comparisons]

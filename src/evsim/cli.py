@@ -10,10 +10,8 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 import shutil
 import sys
-import tempfile
 import warnings
 from collections.abc import Callable
 from pathlib import Path
@@ -73,46 +71,47 @@ def _parse_coastdown(text: str) -> dict[str, Any]:
 PLOT_FORMATS = ("png", "pdf", "svg", "jpg", "jpeg", "eps", "ps", "tif", "tiff", "webp")
 
 
-def _check_output(path: str, what: str, formats: tuple[str, ...] | None = None) -> str:
-    """Check an output path before any work is done; return the file format for plots."""
-    target = Path(path)
-    parent = target.parent if str(target.parent) else Path(".")
-    if not parent.is_dir():
-        raise EvsimInputError("output folder does not exist", source=path, field=what)
-    if target.is_dir():
-        raise EvsimInputError("output path is a folder, not a file", source=path, field=what)
-    fmt = target.suffix[1:].lower()
-    if formats is not None:
-        fmt = fmt or "png"
-        if fmt not in formats:
-            raise EvsimInputError(
-                f"unsupported plot format (use one of {', '.join(formats)})",
-                source=path,
-                field=what,
-                value=target.suffix,
-            )
+def _plot_format(path: str, what: str) -> str:
+    """The file format of a plot output, from its extension (PNG for a stream or none)."""
+    fmt = Path(path).suffix[1:].lower() if path != "-" else ""
+    fmt = fmt or "png"
+    if fmt not in PLOT_FORMATS:
+        raise EvsimInputError(
+            f"unsupported plot format (use one of {', '.join(PLOT_FORMATS)})",
+            source=path,
+            field=what,
+            value=Path(path).suffix,
+        )
     return fmt
 
 
-def _write_all_or_none(outputs: list[tuple[str, Callable[[str], None]]]) -> None:
-    """Write every output to a temporary file beside it, then rename them all into place.
+def _run_inputs(args: argparse.Namespace) -> list[str]:
+    """The files a command reads (an output must not be one of them)."""
+    found: list[str] = []
+    for name in ("vehicle", "cycle", "file", "uncertainty"):
+        value = getattr(args, name, None)
+        if isinstance(value, str) and Path(value).is_file():
+            found.append(value)
+    for name in ("files", "holdout"):
+        found.extend(getattr(args, name, None) or [])
+    return found
 
-    If any writer fails, no output file is created (nor left half written).
-    """
-    temps: list[tuple[str, str]] = []
-    try:
-        for path, writer in outputs:
-            target = Path(path)
-            parent = target.parent if str(target.parent) else Path(".")
-            fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=parent)
-            os.close(fd)
-            temps.append((tmp, path))
-            writer(tmp)
-        for tmp, path in temps:
-            os.replace(tmp, path)
-    finally:
-        for tmp, _ in temps:
-            Path(tmp).unlink(missing_ok=True)
+
+def _check_outputs(args: argparse.Namespace, *outputs: tuple[str | None, str]) -> dict[str, Any]:
+    """Check a command's output paths before any work (:func:`evsim.output.check_outputs`);
+    returns the checked targets by option."""
+    from .output import check_outputs
+
+    given = [(path, field) for path, field in outputs if path]
+    targets = check_outputs(given, _run_inputs(args))
+    return {t.field: t for t in targets}
+
+
+def _write_all_or_none(outputs: list[tuple[Any, Callable[[str], None]]]) -> None:
+    """Write every output, all or none (:func:`evsim.output.write_all`)."""
+    from .output import write_all
+
+    write_all(outputs)
 
 
 def _print_result(result: Any, as_json: bool, **extra: Any) -> None:
@@ -168,21 +167,20 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
     vehicle = _vehicle_from_args(args)
     opts = _run_options(args)
-    if args.trace:
-        if opts.record == "summary":
-            raise EvsimInputError(
-                "a trace needs the full record", field="--record", value="summary"
-            )
-        _check_output(args.trace, "--trace")
-    plot_fmt = _check_output(args.plot, "--plot", PLOT_FORMATS) if args.plot else ""
+    if args.trace and opts.record == "summary":
+        raise EvsimInputError("a trace needs the full record", field="--record", value="summary")
     if args.plot and opts.record == "summary":
         raise EvsimInputError("a plot needs the full record", field="--record", value="summary")
+    plot_fmt = _plot_format(args.plot, "--plot") if args.plot else ""
+    targets = _check_outputs(args, (args.trace, "--trace"), (args.plot, "--plot"))
     res = simulate(vehicle, args.cycle, opts)
-    outputs: list[tuple[str, Callable[[str], None]]] = []
+    outputs: list[tuple[Any, Callable[[str], None]]] = []
     if args.trace:
-        outputs.append((args.trace, lambda p: res.to_pandas().to_csv(p, float_format="%.6g")))
+        outputs.append(
+            (targets["--trace"], lambda p: res.to_pandas().to_csv(p, float_format="%.6g"))
+        )
     if args.plot:
-        outputs.append((args.plot, lambda p: res.plot(p, fmt=plot_fmt)))
+        outputs.append((targets["--plot"], lambda p: res.plot(p, fmt=plot_fmt)))
     _write_all_or_none(outputs)
     _print_result(res, args.json)
     return 0
@@ -226,10 +224,14 @@ def _cmd_validate(args: argparse.Namespace) -> int:
         plot_dir.mkdir(exist_ok=True)
         names = _unique_stems([c.trip.name for c in comps])
         try:
+            from .output import check_outputs
+
+            pngs = [(str(plot_dir / f"{n}.png"), "--plot-dir") for n in names]
+            targets = check_outputs(pngs, _run_inputs(args))
             _write_all_or_none(
                 [
-                    (str(plot_dir / f"{n}.png"), lambda p, c=c: c.plot(p, fmt="png"))
-                    for n, c in zip(names, comps, strict=True)
+                    (t, lambda p, c=c: c.plot(p, fmt="png"))
+                    for t, c in zip(targets, comps, strict=True)
                 ]
             )
         except BaseException:
@@ -259,7 +261,7 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
     opts = _run_options(args)
     phases = _parse_phases(args.phases)
     out_path = args.out or f"{base.name}-calibrated.yaml"
-    _check_output(out_path, "--out")
+    targets = _check_outputs(args, (out_path, "--out"))
     fit = load_trips(args.files, phases)
     holdout = load_trips(args.holdout or [], phases)
     res = calibrate(base, params, fit, holdout, opts)
@@ -274,7 +276,7 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
     def _write(p: str) -> None:
         Path(p).write_text(text, encoding="utf-8")
 
-    _write_all_or_none([(out_path, _write)])
+    _write_all_or_none([(targets["--out"], _write)])
     if args.json:
         _print_result(res, True, output=out_path)
         return 0
@@ -291,13 +293,14 @@ def _cmd_estimate(args: argparse.Namespace) -> int:
     vehicle = _vehicle_from_args(args)
     opts = _run_options(args)
     every = _float_arg(args.every, "--every")
-    plot_fmt = _check_output(args.plot, "--plot", PLOT_FORMATS) if args.plot else ""
+    plot_fmt = _plot_format(args.plot, "--plot") if args.plot else ""
+    targets = _check_outputs(args, (args.plot, "--plot"))
     (trip,) = load_trips([args.file], _parse_phases(args.phases))
     if DT_MIN_S <= opts.dt_s <= DT_MAX_S:  # else the simulation reports the time step
         check_every(every, opts.dt_s, trip.duration_s, field="--every")
     est = replay(vehicle, trip, opts, every_s=every)
     if args.plot:
-        _write_all_or_none([(args.plot, lambda p: est.plot(p, fmt=plot_fmt))])
+        _write_all_or_none([(targets["--plot"], lambda p: est.plot(p, fmt=plot_fmt))])
     _print_result(est, args.json)
     return 0
 
@@ -318,20 +321,22 @@ def _cmd_range(args: argparse.Namespace) -> int:
     spread = _float_arg(args.spread_scale, "--spread-scale")
     if spread < 0.0:
         raise EvsimInputError("must be >= 0", field="--spread-scale", value=args.spread_scale)
-    if args.samples_csv:
-        _check_output(args.samples_csv, "--samples-csv")
-    plot_fmt = _check_output(args.plot, "--plot", PLOT_FORMATS) if args.plot else ""
+    plot_fmt = _plot_format(args.plot, "--plot") if args.plot else ""
+    targets = _check_outputs(args, (args.samples_csv, "--samples-csv"), (args.plot, "--plot"))
     spec = load_uncertainty(args.uncertainty).scaled(spread)
     rd = range_uncertainty(
         vehicle, args.cycle, _run_options(args), samples=samples, seed=seed, spec=spec
     )
-    outputs: list[tuple[str, Callable[[str], None]]] = []
+    outputs: list[tuple[Any, Callable[[str], None]]] = []
     if args.samples_csv:
         outputs.append(
-            (args.samples_csv, lambda p: rd.to_pandas().to_csv(p, index=False, float_format="%.6g"))
+            (
+                targets["--samples-csv"],
+                lambda p: rd.to_pandas().to_csv(p, index=False, float_format="%.6g"),
+            )
         )
     if args.plot:
-        outputs.append((args.plot, lambda p: rd.plot(p, fmt=plot_fmt)))
+        outputs.append((targets["--plot"], lambda p: rd.plot(p, fmt=plot_fmt)))
     _write_all_or_none(outputs)
     _print_result(rd, args.json)
     return 0

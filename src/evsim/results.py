@@ -50,6 +50,11 @@ AUDIT_TERMS = (
 )
 
 
+TRACE_SHORT_REPORT_KM = 0.01
+"""``evsim run`` says how far the car fell short of the trace beyond this [km] (the PI
+driver's lag alone stays well within it)."""
+
+
 @dataclass
 class Result:
     """Outcome of :func:`evsim.simulate` (the result protocol of :mod:`evsim.protocol`:
@@ -275,6 +280,11 @@ class Result:
             )
         lines.append(f"  SoC                 {s['soc_start']:.4f} -> {s['soc_end']:.4f}")
         lines.append(f"  max speed error     {s['max_speed_error_kmh']:10.2f} km/h")
+        if s["trace_short_km"] > TRACE_SHORT_REPORT_KM:
+            lines.append(
+                f"  short of the trace  {s['trace_short_km']:10.3f} km  (the powertrain or the "
+                f"battery held the car back for {s['trace_short_s']:.1f} s)"
+            )
         lines.append("  where the energy went [Wh]:")
         lines += [f"    {k:<24s}{val:10.1f}" for k, val in s["breakdown_wh"].items()]
         lines.append(f"  energy audit residual {_num(s['energy_balance_residual_pct'], '.2e')} %")
@@ -326,5 +336,6 @@ class Result:
 
 
 def _num(x: float | None, spec: str) -> str:
-    """A figure of a summary as text: ``nan`` where the summary holds None."""
-    return format(float("nan") if x is None else x, spec)
+    """A figure of a summary as text: ``n/a`` where the summary holds None (a consumption
+    over no distance, say)."""
+    return "n/a" if x is None else format(x, spec)

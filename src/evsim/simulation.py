@@ -396,12 +396,16 @@ class Prepared:
 def _check(options: RunOptions, c: Cycle) -> None:
     o = options
     dt_s = o.dt_s
-    if not (
-        isinstance(dt_s, (int, float)) and math.isfinite(dt_s) and DT_MIN_S <= dt_s <= DT_MAX_S
-    ):
+    if isinstance(dt_s, bool) or not isinstance(dt_s, (int, float)) or not math.isfinite(dt_s):
         raise EvsimInputError(
-            f"time step must be between {DT_MIN_S} and {DT_MAX_S} s (the PI "
-            "driver at the paper's gains is unstable with longer steps)",
+            "time step must be a finite number of seconds", field="dt", value=dt_s
+        )
+    if dt_s < DT_MIN_S:
+        raise EvsimInputError(f"time step must be at least {DT_MIN_S} s", field="dt", value=dt_s)
+    if dt_s > DT_MAX_S:
+        raise EvsimInputError(
+            f"time step must be at most {DT_MAX_S} s (the PI driver at the paper's gains is "
+            "unstable with longer steps)",
             field="dt",
             value=dt_s,
         )

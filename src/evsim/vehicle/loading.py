@@ -27,6 +27,10 @@ def list_presets() -> list[str]:
     return sorted(p.stem for p in _vehicles_dir().glob("*.yaml"))
 
 
+MAX_EXTENDS_DEPTH = 16
+"""Most files in a chain of ``extends:``."""
+
+
 def load_vehicle(name_or_path: str | Path, overrides: dict[str, Any] | None = None) -> Vehicle:
     """Load a vehicle preset by name, or a vehicle YAML file by path.
 
@@ -51,7 +55,11 @@ def load_vehicle(name_or_path: str | Path, overrides: dict[str, Any] | None = No
     if isinstance(name_or_path, Vehicle):
         v = name_or_path
         return v.with_overrides(overrides) if overrides else v
-    s = str(name_or_path)
+    return _load(str(name_or_path), overrides, ())
+
+
+def _load(s: str, overrides: dict[str, Any] | None, chain: tuple[Path, ...]) -> Vehicle:
+    """:func:`load_vehicle` of a name or path, ``chain`` the files that extend it."""
     preset = _vehicles_dir() / f"{s}.yaml"
     path = Path(s)
     if preset.is_file():
@@ -64,11 +72,23 @@ def load_vehicle(name_or_path: str | Path, overrides: dict[str, Any] | None = No
             source=s,
             field="vehicle",
         )
+    here = path.resolve()
+    if here in chain:
+        names = " -> ".join(p.name for p in (*chain[chain.index(here) :], here))
+        raise EvsimInputError(
+            f"'extends' goes round in a circle: {names}", source=source, field="extends"
+        )
+    if len(chain) >= MAX_EXTENDS_DEPTH:
+        raise EvsimInputError(
+            f"more than {MAX_EXTENDS_DEPTH} files in a chain of 'extends'",
+            source=source,
+            field="extends",
+        )
     data = _read_vehicle_file(path, source)
     if isinstance(data, dict) and "extends" in data:
         base_ref = str(data.pop("extends"))
         sibling = path.parent / base_ref
-        base = load_vehicle(sibling if sibling.is_file() else base_ref)
+        base = _load(str(sibling) if sibling.is_file() else base_ref, None, (*chain, here))
         data = _deep_merge(_relative_dump(base), data)
     v = _validate(data, source=source, base_dir=path.resolve().parent)
     return v.with_overrides(overrides) if overrides else v

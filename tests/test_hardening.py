@@ -54,3 +54,49 @@ def test_an_empty_battery_is_reported_not_nan(run_cli):
     # the whole schedule is short: 11.99 km of UDDS (trapezoid at 0.1 s)
     assert s["trace_short_km"] == pytest.approx(11.99, abs=0.01)
     assert "NaN" not in proc.stdout
+
+
+@pytest.mark.parametrize(
+    ("sig", "code", "says"), [("SIGINT", 130, "interrupted"), ("SIGTERM", 143, "terminated")]
+)
+def test_a_long_monte_carlo_stops_within_a_second(sig, code, says, tmp_path):
+    # the threads stop before their next sample: no waiting for the queued ones, no
+    # traceback, no output
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "evsim",
+            "range",
+            "--cycle",
+            "udds",
+            "--samples",
+            "100000",
+            "--seed",
+            "1",
+            "--samples-csv",
+            str(tmp_path / "samples.csv"),
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        # a shell may start background jobs with SIGINT ignored: the user's terminal does not
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
+    time.sleep(3.0)  # past start-up and the point estimate, into the samples
+    assert proc.poll() is None
+    t0 = time.perf_counter()
+    proc.send_signal(getattr(signal, sig))
+    try:
+        out, err = proc.communicate(timeout=30)
+    finally:
+        proc.kill()
+    assert time.perf_counter() - t0 < 1.5  # measured: 0.2 s
+    assert proc.returncode == code
+    assert err.strip() == f"evsim: {says}"
+    assert out == "" and not (tmp_path / "samples.csv").exists()

@@ -59,7 +59,7 @@ headline: the remaining energy tends to zero there and % errors blow up.
 from __future__ import annotations
 
 import math
-from concurrent.futures import ThreadPoolExecutor
+import threading
 from dataclasses import dataclass, field
 from itertools import pairwise
 from typing import TYPE_CHECKING, Any
@@ -74,6 +74,7 @@ from ..protocol import PlotPath, finish_plot, json_ready, open_plot
 from ..simulation import RunOptions
 from ..units import J_PER_WH, WH_PER_J
 from ..vehicle.schema import Vehicle
+from .threads import check, run_shares
 from .validation import prepare_trip
 
 if TYPE_CHECKING:
@@ -294,10 +295,11 @@ def model_remaining_wh(
     n = prep.inputs.shape[0]
     result = np.empty(steps.size)
 
-    def work(indices: range) -> None:
+    def work(indices: range, stop: threading.Event) -> None:
         out, totals = loop.allocate(n, "summary")
         scratch = np.empty_like(prep.inputs)
         for i in indices:
+            check(stop)
             k = int(steps[i])
             m = n - k
             rows = scratch[:m]
@@ -308,14 +310,8 @@ def model_remaining_wh(
             prep.run(out, totals, inputs=rows, soc_start=float(np.clip(soc[i], 0.0, 1.0)))
             result[i] = run_energy_wh(totals)
 
-    workers = max(1, min(int(workers), steps.size))
-    if workers == 1:
-        work(range(steps.size))
-    else:
-        # Interleaved shares: the early moments (long runs) spread over all threads.
-        with ThreadPoolExecutor(max_workers=workers) as pool:
-            for f in [pool.submit(work, range(w, steps.size, workers)) for w in range(workers)]:
-                f.result()
+    # Interleaved shares: the early moments (long runs) spread over all threads.
+    run_shares(work, steps.size, workers)
     return result
 
 

@@ -29,9 +29,9 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
+import threading
 import time
 from collections.abc import Mapping
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -57,6 +57,7 @@ from .depletion import (
     range_lines,
     range_to_depletion,
 )
+from .threads import check, run_shares
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -538,10 +539,11 @@ def range_uncertainty(
     rows = [{n: float(draws[n][i]) for n in INPUTS} for i in range(samples)]
     n_workers = max(1, min(workers or os.cpu_count() or 1, max(samples, 1)))
 
-    def _chunk(idx: range) -> list[tuple[float, float, int, str]]:
+    def _chunk(idx: range, stop: threading.Event) -> list[tuple[float, float, int, str]]:
         out, totals = loop.allocate(prep.time_s.size, "summary")
         res = []
         for i in idx:
+            check(stop)
             r = sc.run(rows[i], out, totals)
             wide = sc
             while r[3] == "end_of_schedule" and wide.repeats < MAX_REPEATS:
@@ -551,9 +553,8 @@ def range_uncertainty(
             res.append(r)
         return res
 
-    chunks = [range(k, samples, n_workers) for k in range(n_workers)]
-    with ThreadPoolExecutor(max_workers=n_workers) as pool:
-        parts = list(pool.map(_chunk, chunks))
+    parts = run_shares(_chunk, samples, n_workers)
+    chunks = [range(k, samples, len(parts)) for k in range(len(parts))]
     results: list[tuple[float, float, int, str] | None] = [None] * samples
     for idx, part in zip(chunks, parts, strict=True):
         for i, r in zip(idx, part, strict=True):

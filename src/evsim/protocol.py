@@ -59,7 +59,17 @@ class ResultProtocol(Protocol):
     def plot(
         self, ax: Any = None, *, path: PlotPath | None = None, fmt: str | None = None
     ) -> Figure:
-        """Draw the result (into ``ax``, or a new figure) and return the Figure."""
+        """Draw the result and return its Figure.
+
+        Parameters
+        ----------
+        ax : matplotlib Axes or sequence of Axes, optional
+            Where to draw; None: a new figure (never through pyplot). One Axes takes the
+            first panel; a sequence takes the panels in order. A file name in its place
+            is taken as ``path``.
+        path : str or path, optional
+            Where to save the figure; ``fmt`` its format (default: from the extension).
+        """
         ...
 
 

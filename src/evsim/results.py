@@ -149,7 +149,7 @@ class Result:
     @property
     def battery_energy_wh(self) -> float:
         """Net energy out of the battery terminals (eq 2), discharge minus charge [W h]."""
-        return battery_energy_wh(self._wh("battery_out_j"), self._wh("battery_in_j"))
+        return totals_energy_wh(self.totals)
 
     @property
     def hvac_energy_wh(self) -> float:
@@ -333,6 +333,14 @@ class Result:
             f"{self.distance_km:.2f} km"
         )
         return finish_plot(fig, axes, own, title, path, fmt, dpi=110)
+
+
+def totals_energy_wh(totals: np.void) -> float:
+    """Net battery energy of a run from its totals (eq 2) [W h]; ``totals`` is the one
+    record of :data:`evsim.core.layouts.TOTALS`."""
+    return battery_energy_wh(
+        float(totals["battery_out_j"] / J_PER_WH), float(totals["battery_in_j"] / J_PER_WH)
+    )
 
 
 def _num(x: float | None, spec: str) -> str:

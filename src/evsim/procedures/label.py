@@ -298,20 +298,8 @@ class LabelResult(ReportMapping):
     def plot(
         self, ax: Any = None, *, path: PlotPath | None = None, fmt: str | None = None
     ) -> Figure:
-        """The label consumption of each test as bars, its range written above.
-
-        Parameters
-        ----------
-        ax : matplotlib Axes, optional
-            Where to draw; None: a new figure. A file name in its place is taken as
-            ``path``.
-        path : str or path, optional
-            Where to save the figure; ``fmt`` its format (default: from the extension).
-
-        Returns
-        -------
-        matplotlib.figure.Figure
-        """
+        """The label consumption of each test as bars, its range written above. ``ax``, ``path`` and
+        ``fmt`` as for :meth:`evsim.protocol.ResultProtocol.plot`; returns the figure."""
         df = self.to_pandas()
         fig, (a,), own, path = open_plot(ax, path, figsize=(8, 4.5))
         bars = a.bar(df["test"], df["label_wh_per_km"], color="C0")

@@ -241,20 +241,8 @@ class PaperResult(ReportMapping):
     def plot(
         self, ax: Any = None, *, path: PlotPath | None = None, fmt: str | None = None
     ) -> Figure:
-        """Table 4 as bars: evsim beside the paper, for cases 1 and 2.
-
-        Parameters
-        ----------
-        ax : matplotlib Axes, optional
-            Where to draw; None: a new figure. A file name in its place is taken as
-            ``path``.
-        path : str or path, optional
-            Where to save the figure; ``fmt`` its format (default: from the extension).
-
-        Returns
-        -------
-        matplotlib.figure.Figure
-        """
+        """Table 4 as bars: evsim beside the paper, for cases 1 and 2. ``ax``, ``path`` and ``fmt``
+        as for :meth:`evsim.protocol.ResultProtocol.plot`; returns the figure."""
         import numpy as np
 
         df = self.to_pandas()

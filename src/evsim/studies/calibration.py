@@ -267,21 +267,9 @@ class CalibrationResult:
     def plot(
         self, ax: Any = None, *, path: PlotPath | None = None, fmt: str | None = None
     ) -> Figure:
-        """The battery-energy error of each file before and after the fit, as bars
-        (held-out files marked).
-
-        Parameters
-        ----------
-        ax : matplotlib Axes, optional
-            Where to draw; None: a new figure. A file name in its place is taken as
-            ``path``.
-        path : str or path, optional
-            Where to save the figure; ``fmt`` its format (default: from the extension).
-
-        Returns
-        -------
-        matplotlib.figure.Figure
-        """
+        """The battery-energy error of each file before and after the fit, as bars (held-out files
+        marked). ``ax``, ``path`` and ``fmt`` as for :meth:`evsim.protocol.ResultProtocol.plot`;
+        returns the figure."""
         df = self.to_pandas()
         fig, (a,), own, path = open_plot(ax, path, figsize=(max(6.0, 1.2 * len(df) + 3.0), 4.5))
         x = np.arange(len(df))

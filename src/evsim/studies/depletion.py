@@ -189,20 +189,8 @@ class RangeResult:
     def plot(
         self, ax: Any = None, *, path: PlotPath | None = None, fmt: str | None = None
     ) -> Figure:
-        """SoC against the distance driven, down to the usable minimum.
-
-        Parameters
-        ----------
-        ax : matplotlib Axes, optional
-            Where to draw; None: a new figure. A file name in its place is taken as
-            ``path``.
-        path : str or path, optional
-            Where to save the figure; ``fmt`` its format (default: from the extension).
-
-        Returns
-        -------
-        matplotlib.figure.Figure
-        """
+        """SoC against the distance driven, down to the usable minimum. ``ax``, ``path`` and ``fmt``
+        as for :meth:`evsim.protocol.ResultProtocol.plot`; returns the figure."""
         fig, (a,), own, path = open_plot(ax, path, figsize=(9, 4.5))
         a.plot(_distance_km(self.result), self.result.channel("soc") * 100.0, lw=1.0, label="SoC")
         a.axhline(self.soc_min * 100.0, color="C3", ls="--", lw=1.0, label="usable minimum")

@@ -69,10 +69,10 @@ import numpy as np
 from ..core import loop
 from ..errors import EvsimInputError
 from ..io import Trip
-from ..physics.energy import battery_energy_wh
 from ..protocol import PlotPath, finish_plot, json_ready, open_plot
+from ..results import totals_energy_wh
 from ..simulation import RunOptions
-from ..units import J_PER_WH, WH_PER_J
+from ..units import WH_PER_J
 from ..vehicle.schema import Vehicle
 from .threads import check, run_shares
 from .validation import prepare_trip
@@ -308,7 +308,7 @@ def model_remaining_wh(
             for name in _HELD_AT_T:
                 rows[name] = prep.inputs[k][name]
             prep.run(out, totals, inputs=rows, soc_start=float(np.clip(soc[i], 0.0, 1.0)))
-            result[i] = run_energy_wh(totals)
+            result[i] = totals_energy_wh(totals[0])
 
     # Interleaved shares: the early moments (long runs) spread over all threads.
     run_shares(work, steps.size, workers)
@@ -557,14 +557,8 @@ def _full_run(prep: Prepared, steps: np.ndarray) -> tuple[np.ndarray, float, np.
     at = np.minimum(steps, used - 1)
     so_far_wh = np.concatenate([[0.0], np.cumsum(out["battery_power_w"][: used - 1])])[at]
     km = totals[0]["distance_m"] / 1000.0
-    rate = run_energy_wh(totals) / km if km > 0.0 else 0.0
+    rate = totals_energy_wh(totals[0]) / km if km > 0.0 else 0.0
     return so_far_wh * prep.dt_s * WH_PER_J, rate, out["soc"][at].copy()
-
-
-def run_energy_wh(totals: np.ndarray) -> float:
-    """Net battery energy of a run (eq 2) from its totals [Wh]."""
-    t = totals[0]
-    return battery_energy_wh(t["battery_out_j"] / J_PER_WH, t["battery_in_j"] / J_PER_WH)
 
 
 def _choices(

@@ -44,10 +44,10 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 from ..core import loop
 from ..cycles import Cycle
 from ..errors import EvsimInputError
-from ..physics.energy import battery_energy_wh
 from ..protocol import PlotPath, finish_plot, json_ready, open_plot
+from ..results import totals_energy_wh
 from ..simulation import AMBIENT_RANGE_C, Prepared, RunOptions, build_inputs, run_options
-from ..units import J_PER_WH, M_PER_MI
+from ..units import M_PER_MI
 from ..vehicle.loading import load_vehicle
 from ..vehicle.schema import Vehicle
 from .depletion import (
@@ -313,7 +313,7 @@ class Scenario:
             stop=depletion_stop(self.soc_min),
         )
         t = totals[0]
-        energy_wh = battery_energy_wh(t["battery_out_j"] / J_PER_WH, t["battery_in_j"] / J_PER_WH)
+        energy_wh = totals_energy_wh(t)
         return float(t["distance_m"] / 1000.0), energy_wh, used, reason
 
 

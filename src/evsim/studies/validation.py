@@ -313,20 +313,9 @@ class ValidationResult:
     def plot(
         self, ax: Any = None, *, path: PlotPath | None = None, fmt: str | None = None
     ) -> Figure:
-        """Measured and simulated battery energy per file, as bars, with the error in %.
-
-        Parameters
-        ----------
-        ax : matplotlib Axes, optional
-            Where to draw; None: a new figure. A file name in its place is taken as
-            ``path``.
-        path : str or path, optional
-            Where to save the figure; ``fmt`` its format (default: from the extension).
-
-        Returns
-        -------
-        matplotlib.figure.Figure
-        """
+        """Measured and simulated battery energy per file, as bars, with the error in %. ``ax``,
+        ``path`` and ``fmt`` as for :meth:`evsim.protocol.ResultProtocol.plot`; returns the
+        figure."""
         n = len(self.comparisons)
         fig, (a,), own, path = open_plot(ax, path, figsize=(max(6.0, 1.2 * n + 3.0), 4.5))
         x = np.arange(n)

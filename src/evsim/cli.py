@@ -166,6 +166,7 @@ def _run_options(args: argparse.Namespace) -> Any:
         "aux_power_w": number("aux_power_w", "--aux-power-w"),
         "ambient_c": number("ambient_c", "--ambient-c"),
         "cabin_setpoint_c": number("cabin_setpoint_c", "--cabin-setpoint-c"),
+        "rolling_scale": number("rolling_scale", "--rolling-scale"),
         "aux": getattr(args, "aux", None),
         "hvac": getattr(args, "hvac", None),
         "mode": getattr(args, "mode", None),
@@ -343,9 +344,19 @@ def _cmd_range(args: argparse.Namespace) -> int:
         raise EvsimInputError("must be >= 0", field="--spread-scale", value=args.spread_scale)
     plot_fmt = _plot_format(args.plot, "--plot") if args.plot else ""
     targets = _check_outputs(args, (args.samples_csv, "--samples-csv"), (args.plot, "--plot"))
+    workers = None if args.workers is None else _int_arg(args.workers, "--workers", 1, 1024)
+    if workers is not None and args.scheduler:
+        raise EvsimInputError("give --workers or --scheduler, not both", field="--scheduler")
     spec = load_uncertainty(args.uncertainty).scaled(spread)
     rd = range_uncertainty(
-        vehicle, args.cycle, _run_options(args), samples=samples, seed=seed, spec=spec
+        vehicle,
+        args.cycle,
+        _run_options(args),
+        samples=samples,
+        seed=seed,
+        spec=spec,
+        dask_workers=workers,
+        scheduler=args.scheduler or None,
     )
     outputs: list[tuple[Any, Callable[[str], None]]] = []
     if args.samples_csv:
@@ -544,6 +555,12 @@ def _add_condition_options(p: argparse.ArgumentParser) -> None:
         default="auto",
         help="off: no modelled climate control (measured HVAC power given as aux_power_w)",
     )
+    p.add_argument(
+        "--rolling-scale",
+        default=None,
+        metavar="K",
+        help="a factor on the rolling resistance (tyres, road surface), 0.2..5 (default 1)",
+    )
 
 
 def _add_measured_options(p: argparse.ArgumentParser) -> None:
@@ -722,6 +739,18 @@ def build_parser() -> argparse.ArgumentParser:
         help="multiply every distribution's spread by K (default 1)",
     )
     rg.add_argument("--dt", default="0.2", help="time step in s (default 0.2)")
+    rg.add_argument(
+        "--workers",
+        default=None,
+        metavar="N",
+        help="run the samples on a local Dask cluster of N processes (default: threads)",
+    )
+    rg.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="ADDRESS",
+        help="run the samples on an existing Dask cluster, e.g. tcp://host:8786",
+    )
     _add_vehicle_options(rg)
     _add_condition_options(rg)
     rg.add_argument("--json", action="store_true", help="print the result as JSON")

@@ -128,8 +128,10 @@ def build_inputs(
     aux_power_w: float,
     ambient_c: float | None,
     setpoint_c: float | None,
+    rolling_scale: float = 1.0,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None, dict[str, Any]]:
-    """The loop's per-step inputs for a cycle (:data:`evsim.core.layouts.INPUTS`).
+    """The loop's per-step inputs for a cycle (:data:`evsim.core.layouts.INPUTS`;
+    ``rolling_scale``: :attr:`RunOptions.rolling_scale`).
 
     Returns the time grid [s], the input array, the modelled climate load [W] (None
     when the model is off) and the run's conditions (for :class:`Result`).
@@ -182,6 +184,7 @@ def build_inputs(
             rl.coastdown.reference_air_density_kgpm3 if coast else v.environment.air_density_kgpm3
         )
         inputs["rolling_factor"] = 1.0
+    inputs["rolling_factor"] *= rolling_scale
 
     # The cell takes the measured battery temperature, else the ambient (there is no
     # thermal model of the pack).
@@ -204,11 +207,16 @@ def build_inputs(
         "cabin_setpoint_c": setpoint_c,
         "dynamometer": bool(c.dynamometer),
         "air_density_kgpm3": float(np.mean(inputs["air_density_kgpm3"])),
+        "rolling_scale": float(rolling_scale),
         "charger_efficiency": (v.charger.efficiency(amb_mean) if v.charger is not None else None),
     }
     return t, inputs, hvac_w, conditions
 
 
+ROLLING_SCALE_RANGE = (0.2, 5.0)
+"""Bounds of :attr:`RunOptions.rolling_scale`: from a fifth of the vehicle's rolling
+resistance to five times it, a check on the value given (the road factors of
+:mod:`evsim.physics.road` stay well inside it)."""
 MODES = ("forward", "backward")
 """Forward: a driver follows the trace (the paper's model). Backward (quasi-static): the
 speed follows the trace exactly and the wheel force comes from it."""
@@ -263,6 +271,10 @@ class RunOptions:
     hvac : {"auto", "off"}
         ``"off"``: no modelled climate control whatever the set point, for when the
         measured heating and cooling power is given as ``aux_power_w``.
+    rolling_scale : float
+        A factor on the rolling resistance, on the road and on a dynamometer alike: the
+        tyres and the road surface (winter tyres, a wet or snowy road) against the
+        vehicle's figures (1). Within :data:`ROLLING_SCALE_RANGE`.
     mode : {"forward", "backward"}
         See :data:`MODES`.
     record : {"full", "summary"}
@@ -278,6 +290,7 @@ class RunOptions:
     ambient_c: float | None = None
     cabin_setpoint_c: float | None = None
     hvac: str = "auto"
+    rolling_scale: float = 1.0
     mode: str = "forward"
     record: str = "full"
     stop: StopConditions | None = None
@@ -439,6 +452,16 @@ def _check(options: RunOptions, c: Cycle) -> None:
             field="cabin_setpoint_c",
             value=o.cabin_setpoint_c,
         )
+    lo, hi = ROLLING_SCALE_RANGE
+    if not (
+        isinstance(o.rolling_scale, (int, float))
+        and not isinstance(o.rolling_scale, bool)
+        and math.isfinite(o.rolling_scale)
+        and lo <= o.rolling_scale <= hi
+    ):
+        raise EvsimInputError(
+            f"must be a number within {lo:g}..{hi:g}", field="rolling_scale", value=o.rolling_scale
+        )
     if o.mode not in MODES:
         raise EvsimInputError(f"expected one of {', '.join(MODES)}", field="mode", value=o.mode)
     if o.record not in RECORDS:
@@ -469,7 +492,7 @@ def prepare(
     device_w = v.aux_devices_power_w(devices)
     cv = v.compile()
     t, inputs, hvac_w, conditions = build_inputs(
-        v, cv, c, float(o.dt_s), float(o.aux_power_w), o.ambient_c, setpoint
+        v, cv, c, float(o.dt_s), float(o.aux_power_w), o.ambient_c, setpoint, float(o.rolling_scale)
     )
     return Prepared(v, c, cv, o, float(soc0), t, inputs, hvac_w, conditions, devices, device_w)
 

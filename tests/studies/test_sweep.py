@@ -132,6 +132,12 @@ BAD_SPECS = [
     ({"grid": {"set": {"body.mass_kg": [-5]}}}, "field 'grid.set.body.mass_kg'", "value -5"),
     ({"batch_size": 0}, "field 'batch_size'", "whole number"),
     ({"range": "yes"}, "field 'range'", "true or false"),
+    ({"samples": -1}, "field 'samples'", "whole number"),
+    ({"samples": 2.5}, "field 'samples'", "whole number"),
+    ({"seed": 3}, "field 'seed'", "needs samples"),
+    ({"samples": 3, "seed": -1}, "field 'seed'", "whole number"),
+    ({"samples": 3, "uncertainty": "no-such.yaml"}, "field 'uncertainty'", "not found"),
+    ({"grid": {"rolling_scale": [9]}}, "field 'grid.rolling_scale'", "within 0.2..5"),
 ]
 
 
@@ -572,3 +578,98 @@ def test_the_plot_has_a_line_per_vehicle(small, tmp_path, capsys):
     assert main(["sweep", str(spec), "--out", str(tmp_path / "out"), "--plot", str(png)]) == 0
     assert "sweep: 32 runs (0 failed)" in capsys.readouterr().out
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+# ---------------------------------------------------------------- Monte Carlo as an axis
+MC: dict[str, Any] = {
+    "vehicles": [BEV],
+    "cycles": ["us06"],
+    "grid": {"ambient_c": [0, 25], "rolling_scale": [1.0, 1.2]},
+    "samples": 3,
+    "seed": 11,
+    "batch_size": 5,
+}
+
+
+def test_monte_carlo_samples_are_the_innermost_axis_with_their_draws():
+    from evsim.studies.montecarlo import INPUTS, draw_samples, load_uncertainty, perturbed
+
+    df = sweep(MC)
+    assert len(df) == 2 * 2 * 3 and df["error"].isna().all()
+    assert list(df["sample"]) == [0, 1, 2] * 4
+    # the draws are those of evsim range with the same seed, sample by sample
+    draws = draw_samples(load_uncertainty(), 3, 11)
+    for name in INPUTS:
+        assert list(df[f"mc_{name}"]) == list(draws[name]) * 4, name
+    # every row is simulate() on the perturbed run, to the last bit
+    for _, row in df.iterrows():
+        x = {n: row[f"mc_{n}"] for n in INPUTS}
+        base = RunOptions(record="summary", ambient_c=row["ambient_c"])
+        base = base.replace(rolling_scale=row["rolling_scale"])
+        v, c, o = perturbed(evsim.load_vehicle(BEV), evsim.load_cycle("us06"), base, x)
+        want = evsim.simulate(v, c, o).summary
+        assert row["battery_energy_wh"] == want["battery_energy_wh"]
+        assert row["distance_km"] == want["distance_km"]
+    # the draws vary the result: three samples, three energies
+    assert df.groupby(["ambient_c", "rolling_scale"])["battery_energy_wh"].nunique().eq(3).all()
+
+
+def test_a_rolling_scale_of_one_point_two_costs_rolling_energy():
+    df = sweep({"vehicles": [BEV], "cycles": ["us06"], "grid": {"rolling_scale": [1.0, 1.2]}})
+    a, b = df["breakdown_wh.rolling"]
+    # the rolling force is scaled before the loop: its energy by the same factor, but
+    # for the small change in the speed the driver achieves (0.5 % covers it)
+    assert b / a == pytest.approx(1.2, rel=5e-3)
+
+
+def test_perturbed_with_no_spread_is_the_nominal_run():
+    from evsim.studies.montecarlo import perturbed
+
+    none = {"aux_power_w": 0.0, "ambient_c": 0.0, "payload_kg": 0.0}
+    none |= {"rolling_scale": 1.0, "speed_scale": 1.0, "aggressiveness": 1.0}
+    v0, c0 = evsim.load_vehicle(BEV), evsim.load_cycle("us06")
+    o0 = RunOptions(ambient_c=10.0)
+    v, c, o = perturbed(v0, c0, o0, none)
+    assert v.body.mass_kg == v0.body.mass_kg and o == o0
+    assert (c.speed_mps == c0.speed_mps).all()
+    e0 = evsim.simulate(v0, c0, o0).summary["battery_energy_wh"]
+    assert evsim.simulate(v, c, o).summary["battery_energy_wh"] == e0
+
+
+# ----------------------------------------------------------- evsim range on the engines
+def test_range_monte_carlo_on_a_local_dask_cluster_is_the_thread_band(capsys):
+    from evsim.studies.montecarlo import range_uncertainty
+
+    threads = range_uncertainty(BEV, "us06", samples=30, seed=5)
+    dask = range_uncertainty(BEV, "us06", samples=30, seed=5, dask_workers=2)
+    assert (dask.extras["engine"], dask.extras["workers"]) == ("dask", 2)
+    assert threads.extras["engine"] == "thread"
+    # the draws are made in this process and each sample runs the same code: equal
+    assert (dask.range_km == threads.range_km).all()
+    assert dask.stop_reasons == threads.stop_reasons
+    assert "Dask workers: 2" in dask.format()
+
+
+def test_evsim_range_workers_on_the_command_line(run_cli):
+    proc = run_cli(
+        "range", "--cycle", "us06", "--samples", "8", "--seed", "2", "--workers", "2", "--json"
+    )
+    assert proc.returncode == 0, proc.stderr
+    got = _strict_json(proc.stdout)
+    assert (got["engine"], got["workers"], got["samples"]) == ("dask", 2, 8)
+    plain = run_cli("range", "--cycle", "us06", "--samples", "8", "--seed", "2", "--json")
+    assert _strict_json(plain.stdout)["range_km"] == got["range_km"]
+
+
+@pytest.mark.parametrize(
+    ("extra", "field", "says"),
+    [
+        (["--workers", "0"], "--workers", "within 1..1024"),
+        (["--workers", "2", "--scheduler", "tcp://127.0.0.1:1"], "--scheduler", "not both"),
+        (["--scheduler", "nonsense://x"], "--scheduler", "not a Dask scheduler address"),
+    ],
+)
+def test_evsim_range_bad_engine_options_are_one_line(capsys, extra, field, says):
+    assert main(["range", "--cycle", "us06", "--samples", "4", *extra]) == 1
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and field in err and says in err, err

@@ -31,6 +31,7 @@ import math
 import os
 import threading
 import time
+import uuid
 import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -59,6 +60,7 @@ from .depletion import (
     range_lines,
     range_to_depletion,
 )
+from .engines import DaskEngine, cached, check_address
 from .threads import check, run_shares
 
 if TYPE_CHECKING:
@@ -262,6 +264,36 @@ def style_speed_mps(
     return np.where(v > 0.0, np.maximum(out, 0.0), 0.0)
 
 
+def perturbed(
+    vehicle: Vehicle, cycle: Cycle, options: RunOptions, x: Mapping[str, float]
+) -> tuple[Vehicle, Cycle, RunOptions]:
+    """One sample's vehicle, cycle and run options (module docstring's table), for a
+    run of any kind: the payload as a heavier body, the driving style on the speed
+    trace, the ambient (the cycle's trace, else the option, else the vehicle's),
+    auxiliary load and rolling resistance on the options. (:class:`Scenario` applies
+    the same draws to prepared inputs, for speed.)"""
+    v = vehicle.with_overrides({"body.mass_kg": vehicle.body.mass_kg + x["payload_kg"]})
+    speed = style_speed_mps(cycle.time_s, cycle.speed_mps, x["speed_scale"], x["aggressiveness"])
+    amb_trace = None if cycle.ambient_c is None else cycle.ambient_c + x["ambient_c"]
+    c = dataclasses.replace(cycle, speed_mps=speed, ambient_c=amb_trace)
+    lo, hi = AMBIENT_RANGE_C
+    amb = vehicle.environment.ambient_c if options.ambient_c is None else options.ambient_c
+    o = options.replace(
+        ambient_c=min(max(amb + x["ambient_c"], lo), hi),
+        aux_power_w=max(options.aux_power_w + x["aux_power_w"], 0.0),
+        rolling_scale=options.rolling_scale * x["rolling_scale"],
+    )
+    return v, c, o
+
+
+def draw_samples(spec: UncertaintySpec, samples: int, seed: int | None) -> dict[str, np.ndarray]:
+    """The draws of ``samples`` samples, input by input (:data:`INPUTS`' order) from one
+    PCG64 generator seeded with ``seed``: sample ``k`` of a seed is the same in
+    :func:`range_uncertainty` and in a sweep's ``sample`` axis."""
+    rng = np.random.default_rng(seed)
+    return {n: getattr(spec, n).sample(rng, samples) for n in INPUTS}
+
+
 @dataclass
 class Scenario:
     """What the samples share: the vehicle, the one-pass route and the run settings."""
@@ -290,10 +322,10 @@ class Scenario:
         amb = min(max(self.ambient_c + x["ambient_c"], lo), hi)
         aux = max(self.aux_power_w + x["aux_power_w"], 0.0)
         cv = self.base.compiled
+        rolling = self.base.options.rolling_scale * x["rolling_scale"]
         _, inputs, _, _ = build_inputs(
-            self.vehicle, cv, c2, self.dt_s, aux, amb, self.cabin_setpoint_c
+            self.vehicle, cv, c2, self.dt_s, aux, amb, self.cabin_setpoint_c, rolling
         )
-        inputs["rolling_factor"] *= x["rolling_scale"]
         # the payload is a vehicle variant like any other: a validated override
         heavier = self.vehicle.with_overrides(
             {"body.mass_kg": self.vehicle.body.mass_kg + x["payload_kg"]}
@@ -403,7 +435,12 @@ class RangeDistribution:
                 f"{r['p10']:.1f}  P50 {r['p50']:.1f}  P90 {r['p90']:.1f} km;  mean "
                 f"{r['mean']:.1f}, sd {r['sd']:.1f} km"
             )
-        lines.append(f"  wall time       {s['wall_time_s']:.2f} s, threads: {s['workers']}")
+        where = (
+            f"Dask workers: {s['workers']}"
+            if s.get("engine") == "dask"
+            else f"threads: {s['workers']}"
+        )
+        lines.append(f"  wall time       {s['wall_time_s']:.2f} s, {where}")
         return "\n".join(lines)
 
     def sensitivity(self) -> dict[str, float | None]:
@@ -474,6 +511,100 @@ class RangeDistribution:
         return df
 
 
+#: One sample's outcome: range [km], terminal energy [W h], steps, stop reason.
+Sample = tuple[float, float, int, str]
+#: Samples per Dask task: enough that a task is a second or more of work.
+SAMPLES_PER_TASK = 25
+
+
+def _sample(
+    sc: Scenario,
+    row: Mapping[str, float],
+    out: np.ndarray,
+    totals: np.ndarray,
+    stop: threading.Event | None = None,
+) -> Sample:
+    """One sample to depletion (again with more repeats while the schedule ran out)."""
+    if stop is not None:
+        check(stop)
+    r = sc.run(row, out, totals)
+    wide = sc
+    while r[3] == "end_of_schedule" and wide.repeats < MAX_REPEATS:
+        # a long one: more repeats
+        wide = dataclasses.replace(wide, repeats=min(2 * wide.repeats, MAX_REPEATS))
+        r = wide.run(row, out, totals)
+    return r
+
+
+def _scenario(task: Mapping[str, Any]) -> Scenario:
+    """The :class:`Scenario` of a Dask task (built once per worker process)."""
+    v, one, o, smin, reps = (task[k] for k in ("vehicle", "one", "options", "soc_min", "repeats"))
+    prep, _, _, _ = prepare_depletion(v, one, o, soc_min=smin, repeats=reps)
+    setpoint = None if o.hvac == "off" else o.cabin_setpoint_c
+    return Scenario(
+        v,
+        one,
+        prep.soc_start,
+        smin,
+        prep.dt_s,
+        float(o.aux_power_w),
+        o.ambient_c,
+        setpoint,
+        reps,
+        prep,
+    )
+
+
+def run_samples(
+    task: Mapping[str, Any], batch: int, stop: threading.Event | None = None
+) -> list[Sample]:
+    """The samples of one task (``task["rows"]``, the draws of batch ``batch``): what a
+    Dask worker runs for :func:`range_uncertainty`."""
+    sc = cached(("montecarlo", task["token"]), lambda: _scenario(task))
+    out, totals = loop.allocate(sc.base.time_s.size, "summary")
+    return [_sample(sc, row, out, totals, stop) for row in task["rows"]]
+
+
+def _samples_on_dask(
+    dask_workers: int | None,
+    scheduler: str | None,
+    vehicle: Vehicle,
+    one: Cycle,
+    options: RunOptions,
+    soc_min: float,
+    repeats: int,
+    rows: list[dict[str, float]],
+) -> tuple[list[Sample], int]:
+    """Every sample of ``rows`` on a Dask cluster, in batches of :data:`SAMPLES_PER_TASK`,
+    in the order of ``rows``; and the cluster's workers."""
+    n = SAMPLES_PER_TASK
+    batches = list(range(math.ceil(len(rows) / n)))
+    shared = {
+        "token": uuid.uuid4().hex,
+        "vehicle": vehicle,
+        "one": one,
+        "options": options,
+        "soc_min": soc_min,
+        "repeats": repeats,
+    }
+    results: list[Sample | None] = [None] * len(rows)
+    if not batches:
+        return [], 0
+    engine = DaskEngine(dask_workers, scheduler)
+    try:
+        for b, part in engine.results(
+            run_samples,
+            lambda b: {**shared, "rows": rows[b * n : (b + 1) * n]},
+            batches,
+            label="range",
+            hint="no band: the same command again runs every sample",
+        ):
+            results[b * n : b * n + len(part)] = part
+    finally:
+        engine.close()
+    return [r for r in results if r is not None], engine.n
+
+
 def _warn_duration(sc: Scenario, row: dict[str, float], samples: int, n_workers: int) -> None:
     """A :class:`~evsim.errors.LongRunWarning` with the expected wall time of ``samples``,
     from one sample timed here."""
@@ -500,6 +631,8 @@ def range_uncertainty(
     seed: int | None = None,
     spec: UncertaintySpec | None = None,
     workers: int | None = None,
+    dask_workers: int | None = None,
+    scheduler: str | None = None,
     **changes: Any,
 ) -> RangeDistribution:
     """Range to depletion with a Monte Carlo band (module docstring).
@@ -522,6 +655,12 @@ def range_uncertainty(
     workers : int, optional
         Threads running samples (default: the CPU count); the compiled loop runs
         without the interpreter lock.
+    dask_workers : int, optional
+        Run the samples on a local Dask cluster of this many worker processes instead
+        (the engine of ``evsim sweep``, :mod:`evsim.studies.engines`).
+    scheduler : str, optional
+        Run them on an existing Dask cluster (``tcp://host:8786``). The draws are made
+        here, so a seed gives the same band on any engine.
     """
     t0 = time.perf_counter()
     most = limit("max_samples")
@@ -531,6 +670,14 @@ def range_uncertainty(
             field="samples",
             value=samples,
         )
+    if dask_workers is not None and scheduler is not None:
+        raise EvsimInputError("give dask_workers or a scheduler, not both", field="--scheduler")
+    if dask_workers is not None and (
+        isinstance(dask_workers, bool) or not isinstance(dask_workers, int) or dask_workers < 1
+    ):
+        raise EvsimInputError("must be a whole number >= 1", field="--workers", value=dask_workers)
+    if scheduler is not None:
+        check_address(scheduler)
     o = run_options(options or RunOptions(dt_s=RANGE_DT_S), **changes)
     v = load_vehicle(vehicle) if not isinstance(vehicle, Vehicle) else vehicle
     spec = load_uncertainty() if spec is None else spec
@@ -549,33 +696,30 @@ def range_uncertainty(
     sc = Scenario(
         v, one, prep.soc_start, smin, prep.dt_s, float(o.aux_power_w), amb, setpoint, reps, prep
     )
-    rng = np.random.default_rng(seed)
-    draws = {n: getattr(spec, n).sample(rng, samples) for n in INPUTS}
+    draws = draw_samples(spec, samples, seed)
     rows = [{n: float(draws[n][i]) for n in INPUTS} for i in range(samples)]
     n_workers = max(1, min(workers or os.cpu_count() or 1, max(samples, 1)))
     if samples > limit("warn_samples"):
         _warn_duration(sc, rows[0], samples, n_workers)
 
-    def _chunk(idx: range, stop: threading.Event) -> list[tuple[float, float, int, str]]:
-        out, totals = loop.allocate(prep.time_s.size, "summary")
-        res = []
-        for i in idx:
-            check(stop)
-            r = sc.run(rows[i], out, totals)
-            wide = sc
-            while r[3] == "end_of_schedule" and wide.repeats < MAX_REPEATS:
-                # a long one: more repeats
-                wide = dataclasses.replace(wide, repeats=min(2 * wide.repeats, MAX_REPEATS))
-                r = wide.run(rows[i], out, totals)
-            res.append(r)
-        return res
+    if dask_workers is not None or scheduler is not None:
+        results, n_dask = _samples_on_dask(
+            dask_workers, scheduler, v, one, o.replace(soc_start=det.soc_start), smin, reps, rows
+        )
+        extras = {"engine": "dask", "workers": n_dask}
+    else:
 
-    parts = run_shares(_chunk, samples, n_workers)
-    chunks = [range(k, samples, len(parts)) for k in range(len(parts))]
-    results: list[tuple[float, float, int, str] | None] = [None] * samples
-    for idx, part in zip(chunks, parts, strict=True):
-        for i, r in zip(idx, part, strict=True):
-            results[i] = r
+        def _chunk(idx: range, stop: threading.Event) -> list[Sample]:
+            out, totals = loop.allocate(prep.time_s.size, "summary")
+            return [_sample(sc, rows[i], out, totals, stop) for i in idx]
+
+        parts = run_shares(_chunk, samples, n_workers)
+        chunks = [range(k, samples, len(parts)) for k in range(len(parts))]
+        results: list[Sample | None] = [None] * samples
+        for idx, part in zip(chunks, parts, strict=True):
+            for i, r in zip(idx, part, strict=True):
+                results[i] = r
+        extras = {"engine": "thread"}
     done = [r for r in results if r is not None]
     return RangeDistribution(
         vehicle=v.name,
@@ -596,6 +740,7 @@ def range_uncertainty(
             "aux_extra_power_w": float(o.aux_power_w),
             "aux_devices": list(prep.devices),
             "cabin_setpoint_c": setpoint,
-            "workers": n_workers,
+            "workers": extras.pop("workers", n_workers),
+            **extras,
         },
     )

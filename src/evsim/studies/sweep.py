@@ -51,16 +51,15 @@ import os
 import sys
 import threading
 import time
-import uuid
-from collections.abc import Callable, Iterator, Sequence
-from concurrent.futures import FIRST_COMPLETED, Future, ThreadPoolExecutor, wait
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from ..errors import EvsimInputError, one_line
 from ..protocol import PlotPath, finish_plot, json_ready, open_plot
-from .threads import POLL_S, check
+from .engines import DaskEngine, ThreadEngine, cached, check_address
+from .threads import check
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -78,11 +77,14 @@ GRID_OPTIONS = (
     "dt_s",
     "cabin_setpoint_c",
     "hvac",
+    "rolling_scale",
     "mode",
     "aux",
 )
 #: Keys of a sweep spec.
-SPEC_KEYS = ("vehicles", "cycles", "grid", "range", "batch_size")
+SPEC_KEYS = ("vehicles", "cycles", "grid", "range", "samples", "seed", "uncertainty", "batch_size")
+#: Most Monte Carlo samples in a sweep's ``sample`` axis.
+MAX_SWEEP_SAMPLES = 100_000
 #: Most runs in one sweep.
 MAX_RUNS = 10_000_000
 #: Runs per task when the spec does not say: big enough that scheduling costs little
@@ -91,9 +93,6 @@ DEFAULT_BATCH = 200
 #: Most runs per task.
 MAX_BATCH = 100_000
 MANIFEST = "_sweep.json"
-#: Batches handed out ahead per worker thread: enough that no worker waits, few enough
-#: that an interrupt leaves little queued and the results do not pile up in memory.
-AHEAD_PER_WORKER = 2
 
 
 @dataclass(frozen=True)
@@ -113,6 +112,11 @@ class SweepSpec:
     batch_size: int = DEFAULT_BATCH
     source: str = "spec"
     inputs: str = ""
+    #: Monte Carlo samples: the ``sample`` axis, innermost (0: none).
+    samples: int = 0
+    seed: int | None = None
+    #: The distributions' file (absolute), else the shipped ones.
+    uncertainty: str | None = None
 
     @property
     def axes(self) -> list[tuple[str, tuple[Any, ...]]]:
@@ -122,6 +126,7 @@ class SweepSpec:
             ("cycle", self.cycles),
             *self.options,
             *self.parameters,
+            *([("sample", tuple(range(self.samples)))] if self.samples else []),
         ]
 
     @property
@@ -166,6 +171,11 @@ class SweepSpec:
             "grid": grid,
             "range": self.range,
             "batch_size": self.batch_size,
+            **(
+                {"samples": self.samples, "seed": self.seed, "uncertainty": self.uncertainty}
+                if self.samples
+                else {}
+            ),
         }
 
     @property
@@ -241,6 +251,7 @@ def parse_spec(data: Any, *, source: str = "spec", base_dir: str | Path | None =
             value=batch,
         )
     base = Path(base_dir) if base_dir is not None else None
+    samples, seed, uncertainty = _monte_carlo(data, source, base)
     spec = SweepSpec(
         _inputs(_values(data["vehicles"], "vehicles", source), "vehicles", source, base),
         _inputs(_values(data["cycles"], "cycles", source), "cycles", source, base),
@@ -249,12 +260,61 @@ def parse_spec(data: Any, *, source: str = "spec", base_dir: str | Path | None =
         rng,
         batch,
         source,
+        samples=samples,
+        seed=seed,
+        uncertainty=uncertainty,
     )
     if spec.runs > MAX_RUNS:
         raise EvsimInputError(
             f"{spec.runs:,} runs: more than {MAX_RUNS:,} in one sweep", source=source, field="grid"
         )
     return dataclasses.replace(spec, inputs=_check_values(spec))
+
+
+def _monte_carlo(
+    data: dict[str, Any], source: str, base: Path | None
+) -> tuple[int, int | None, str | None]:
+    """The spec's ``samples``, ``seed`` and ``uncertainty`` (its file, loaded once here
+    to check it), checked."""
+    from .montecarlo import load_uncertainty
+
+    samples = data.get("samples", 0)
+    if (
+        isinstance(samples, bool)
+        or not isinstance(samples, int)
+        or not (0 <= samples <= MAX_SWEEP_SAMPLES)
+    ):
+        raise EvsimInputError(
+            f"must be a whole number in 0..{MAX_SWEEP_SAMPLES:,}",
+            source=source,
+            field="samples",
+            value=samples,
+        )
+    seed = data.get("seed")
+    if seed is not None and (
+        isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**63
+    ):
+        raise EvsimInputError(
+            "must be a whole number >= 0", source=source, field="seed", value=seed
+        )
+    unc = data.get("uncertainty")
+    for key in ("seed", "uncertainty"):
+        if data.get(key) is not None and not samples:
+            raise EvsimInputError("needs samples: N", source=source, field=key)
+    if unc is not None:
+        if not isinstance(unc, str) or not unc.strip():
+            raise EvsimInputError("must be a file path", source=source, field="uncertainty")
+        p = Path(unc).expanduser()
+        if not p.is_absolute() and base is not None:
+            p = base / p
+        unc = str(p.resolve()) if p.is_file() else unc
+        try:
+            load_uncertainty(unc)
+        except EvsimInputError as exc:
+            own = exc.source in (None, unc)
+            msg = _reason(exc) if own else str(exc)
+            raise EvsimInputError(msg, source=source, field="uncertainty", value=unc) from None
+    return samples, seed, unc
 
 
 def _inputs(names: tuple[Any, ...], key: str, source: str, base: Path | None) -> tuple[str, ...]:
@@ -421,24 +481,6 @@ def load_spec(path: str | Path) -> SweepSpec:
 
 
 # ---- one batch ---------------------------------------------------------------------
-_CACHE: dict[tuple[Any, ...], Any] = {}
-_CACHE_LOCK = threading.Lock()
-
-
-def _cached(key: tuple[Any, ...], make: Callable[[], Any]) -> Any:
-    """``make()``, remembered in this process under ``key`` (vehicles, cycles, specs:
-    the tasks of one sweep on one worker load each once)."""
-    with _CACHE_LOCK:
-        if key in _CACHE:
-            return _CACHE[key]
-    value = make()
-    with _CACHE_LOCK:
-        if len(_CACHE) > 4096:
-            _CACHE.clear()
-        _CACHE[key] = value
-    return value
-
-
 def _flat(summary: dict[str, Any], prefix: str = "") -> dict[str, Any]:
     out: dict[str, Any] = {}
     for k, v in summary.items():
@@ -482,16 +524,27 @@ class _Runner:
         from ..vehicle.loading import load_vehicle
 
         inputs = self.spec.inputs
-        base = _cached(("vehicle", name, inputs), lambda: load_vehicle(name))
+        base = cached(("vehicle", name, inputs), lambda: load_vehicle(name))
         if not sets:
             return base
         key = ("vehicle", name, inputs, json.dumps(sets, sort_keys=True, default=str))
-        return _cached(key, lambda: base.with_overrides(sets))
+        return cached(key, lambda: base.with_overrides(sets))
 
     def cycle(self, name: str) -> Cycle:
         from ..cycles import load_cycle
 
-        return _cached(("cycle", name, self.spec.inputs), lambda: load_cycle(name))
+        return cached(("cycle", name, self.spec.inputs), lambda: load_cycle(name))
+
+    def draw(self, k: int) -> dict[str, float]:
+        """Monte Carlo sample ``k``'s draws (made once per process for the whole axis)."""
+        from .montecarlo import draw_samples, load_uncertainty
+
+        spec = self.spec
+        draws = cached(
+            ("draws", spec.samples, spec.seed, spec.uncertainty, spec.inputs),
+            lambda: draw_samples(load_uncertainty(spec.uncertainty), spec.samples, spec.seed),
+        )
+        return {name: float(values[k]) for name, values in draws.items()}
 
     def simulate(self, i: int, params: dict[str, Any]) -> tuple[dict[str, Any], int]:
         """Run ``i``'s summary and the steps it simulated."""
@@ -500,7 +553,7 @@ class _Runner:
 
         spec = self.spec
         ix = spec.indices(i)
-        vkey = (ix[0], *ix[2 + self.n_options :])
+        vkey = (ix[0], *ix[2 + self.n_options : 2 + self.n_options + len(spec.parameters)])
         vehicle = self.vehicles.get(vkey)
         if vehicle is None:
             sets = {k: params[k] for k, _ in spec.parameters}
@@ -511,6 +564,10 @@ class _Runner:
         if opts is None:
             changes = {k: params[k] for k, _ in spec.options}
             opts = self.options[okey] = self.base.replace(**changes)
+        if spec.samples:
+            from .montecarlo import perturbed
+
+            vehicle, cycle, opts = perturbed(vehicle, cycle, opts, self.draw(params["sample"]))
         if spec.range:
             rr = range_to_depletion(vehicle, cycle, opts)
             return rr.summary, int(rr.result.time_s.size)
@@ -531,6 +588,8 @@ class _Runner:
         """Run ``i``: its axis values, its summary and steps, or its ``error``."""
         params = self.spec.run(i)
         row: dict[str, Any] = {"run": i, **params}
+        if self.spec.samples:
+            row.update({f"mc_{k}": x for k, x in self.draw(params["sample"]).items()})
         try:
             summary, steps = self.simulate(i, params)
         except EvsimInputError as exc:
@@ -560,7 +619,7 @@ def run_batch(
     if isinstance(spec_data, SweepSpec):
         spec = spec_data
     else:
-        spec = _cached(
+        spec = cached(
             ("spec", json.dumps(spec_data, sort_keys=True, default=str)),
             lambda: _spec_from_dict(spec_data),
         )
@@ -591,6 +650,9 @@ def _spec_from_dict(data: dict[str, Any]) -> SweepSpec:
         bool(data.get("range", False)),
         int(data.get("batch_size", DEFAULT_BATCH)),
         inputs=str(data.get("inputs", "")),
+        samples=int(data.get("samples", 0)),
+        seed=data.get("seed"),
+        uncertainty=data.get("uncertainty"),
     )
 
 
@@ -758,215 +820,6 @@ def _read_folder(out: Path, schema: Any, batches: int) -> Any:
     return pq.ParquetDataset(paths, schema=schema).read()
 
 
-# ---- where the batches run -------------------------------------------------------------
-def _cpus() -> int:
-    try:
-        return len(os.sched_getaffinity(0))
-    except (AttributeError, OSError):  # pragma: no cover - not Linux
-        return os.cpu_count() or 1
-
-
-def _peak_rss_mb() -> float | None:
-    """This process's peak resident memory [MB] (what a Dask worker reports)."""
-    try:
-        import resource
-    except ImportError:  # pragma: no cover - Windows
-        return None
-    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-    return peak / 2**20 if sys.platform == "darwin" else peak / 1024
-
-
-class _Threads:
-    """Batches in threads of this process (the compiled loop releases the GIL). The
-    main thread waits in short slices, so that Ctrl-C reaches it at once; the batches
-    then stop before their next run (:mod:`evsim.studies.threads`)."""
-
-    name = "thread"
-
-    def __init__(self) -> None:
-        self.n = _cpus()
-        self.stop = threading.Event()
-        self.pool = ThreadPoolExecutor(max_workers=self.n, thread_name_prefix="evsim-sweep")
-
-    def results(self, spec: SweepSpec, batches: Sequence[int]) -> Iterator[tuple[int, Any]]:
-        todo = iter(batches)
-        pending: dict[Future, int] = {}
-
-        def fill() -> None:
-            while len(pending) < AHEAD_PER_WORKER * self.n:
-                b = next(todo, None)
-                if b is None:
-                    return
-                pending[self.pool.submit(run_batch, spec, b, self.stop)] = b
-
-        fill()
-        while pending:
-            done, _ = wait(pending, timeout=POLL_S, return_when=FIRST_COMPLETED)
-            for f in sorted(done, key=pending.__getitem__):
-                yield pending.pop(f), f.result()
-            fill()
-
-    def peak_mb(self) -> float | None:
-        return None  # the workers are this process
-
-    def close(self) -> None:
-        self.stop.set()
-        self.pool.shutdown(wait=False, cancel_futures=True)
-
-
-def _quiet_dask_logs() -> Callable[[], None]:
-    """Silence Dask's log lines in this process (a key rescheduled, a worker lost: what
-    fails a sweep ends in one line of its own); the function that restores them."""
-    import logging
-
-    import distributed  # noqa: F401  (its loggers set up)
-
-    names = ["distributed"] + [
-        n for n in logging.root.manager.loggerDict if n.startswith("distributed.")
-    ]
-    levels = {n: logging.getLogger(n).level for n in names}
-    for n in names:
-        logging.getLogger(n).setLevel(logging.CRITICAL)
-
-    def restore() -> None:
-        for n, level in levels.items():
-            logging.getLogger(n).setLevel(level)
-
-    return restore
-
-
-def _check_address(address: str) -> None:
-    """Refuse a scheduler address Dask cannot connect to before a client is made (a
-    client of a bad scheme hangs at exit)."""
-    from distributed.comm.addressing import parse_address
-    from distributed.comm.registry import backends
-
-    scheme, where = parse_address(address) if isinstance(address, str) else ("", "")
-    if not where or scheme not in backends:
-        raise EvsimInputError(
-            f"not a Dask scheduler address like tcp://host:8786 (schemes: "
-            f"{', '.join(sorted(backends))})",
-            source=str(address),
-            field="--scheduler",
-        )
-
-
-class _Dask:
-    """Batches on a Dask cluster: a local one of ``workers`` processes, or ``scheduler``."""
-
-    name = "dask"
-
-    def __init__(self, workers: int | None, scheduler: str | None) -> None:
-        try:
-            from distributed import Client, LocalCluster
-        except ImportError:  # pragma: no cover - a dependency of the package
-            raise EvsimInputError("needs dask.distributed: pip install distributed") from None
-        self.field = "--scheduler" if scheduler is not None else "--workers"
-        self.where = scheduler or f"a local Dask cluster of {workers} processes"
-        if scheduler is not None:
-            _check_address(scheduler)
-        self.restore_logs = _quiet_dask_logs()
-        self.cluster = None
-        try:
-            if scheduler is not None:
-                self.client = Client(scheduler, timeout="10s", set_as_default=False)
-            else:
-                self.cluster = LocalCluster(
-                    n_workers=workers,
-                    threads_per_worker=1,
-                    processes=True,
-                    dashboard_address=None,
-                    # its HTTP server (health, metrics) on a free port: the default,
-                    # 8787, taken, would warn
-                    scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
-                    silence_logs=50,  # logging.CRITICAL: none
-                )
-                self.client = Client(self.cluster, set_as_default=False)
-        except BaseException as exc:
-            self._close_cluster()
-            self.restore_logs()
-            if not isinstance(exc, (OSError, TimeoutError, ValueError, TypeError)):
-                raise
-            what = (
-                "reach the Dask scheduler"
-                if scheduler is not None
-                else "start a local Dask cluster"
-            )
-            raise EvsimInputError(
-                f"cannot {what}: {type(exc).__name__}: {exc}",
-                source=self.where,
-                field=self.field,
-            ) from None
-        info = self.client.scheduler_info().get("workers", {})
-        self.n = len(info)
-        self.threads = sum(int(w.get("nthreads", 1)) for w in info.values())
-        if scheduler is not None and not info:
-            import warnings
-
-            warnings.warn(
-                f"the Dask scheduler {scheduler} has no workers yet: the sweep waits for them",
-                UserWarning,
-                stacklevel=3,
-            )
-
-    def results(self, spec: SweepSpec, batches: Sequence[int]) -> Iterator[tuple[int, Any]]:
-        from distributed import as_completed
-
-        data = _task_data(spec)
-        token = uuid.uuid4().hex[:12]
-        todo = iter(batches)
-        keys: dict[str, int] = {}
-        done = as_completed(loop=self.client.loop)
-        ahead = max(AHEAD_PER_WORKER * self.threads, 4)
-
-        def submit() -> None:
-            b = next(todo, None)
-            if b is not None:
-                key = f"evsim-sweep-{token}-{b:06d}"
-                keys[key] = b
-                done.add(self.client.submit(run_batch, data, b, key=key, pure=False))
-
-        b = -1
-        try:
-            for _ in range(ahead):
-                submit()
-            for fut in done:
-                b = keys.pop(fut.key)
-                rows = fut.result()
-                fut.release()
-                yield b, rows
-                submit()
-        except Exception as exc:  # a worker that died, the scheduler gone, evsim missing
-            raise EvsimInputError(
-                f"batch {b} failed on the Dask cluster ({type(exc).__name__}: {exc}); the "
-                "batches finished are kept: the same command again resumes",
-                source=self.where,
-                field=self.field,
-            ) from None
-
-    def peak_mb(self) -> float | None:
-        try:
-            got = self.client.run(_peak_rss_mb, on_error="ignore")
-        except Exception:  # a figure for the summary: never the sweep's failure
-            return None
-        values = [v for v in got.values() if isinstance(v, (int, float))]
-        return max(values) if values else None
-
-    def _close_cluster(self) -> None:
-        if self.cluster is not None:
-            self.cluster.close()
-            self.cluster = None
-
-    def close(self) -> None:
-        try:
-            self.client.close()
-        finally:
-            try:
-                self._close_cluster()
-            finally:
-                self.restore_logs()
-
-
 @dataclass
 class SweepResult:
     """A finished sweep: its rows, and how it ran (result protocol of :mod:`evsim.protocol`)."""
@@ -1124,7 +977,7 @@ def sweep(
 
 
 def _run_batches(
-    engine: _Threads | _Dask,
+    engine: ThreadEngine | DaskEngine,
     spec: SweepSpec,
     todo: list[int],
     schema: Any,
@@ -1149,7 +1002,8 @@ def _run_batches(
         )
     steps = 0
     try:
-        for b, rows in engine.results(spec, todo):
+        data = spec if isinstance(engine, ThreadEngine) else _task_data(spec)
+        for b, rows in engine.results(run_batch, lambda _b: data, todo):
             steps += sum(r["steps"] for r in rows)
             table = _table(rows, schema)
             if folder is not None:
@@ -1190,14 +1044,14 @@ def run_sweep(
     ):
         raise EvsimInputError("must be a whole number >= 1", field="--workers", value=workers)
     if scheduler is not None:
-        _check_address(scheduler)
+        check_address(scheduler)
     dask = workers is not None or scheduler is not None
     schema = _schema(spec, _probe(spec))
     folder = Path(out) if out is not None else None
     manifest = _manifest(spec, schema)
     keep = _check_folder(folder, manifest, overwrite) if folder is not None else True
     # nothing is written before this point: a refused spec or folder leaves no trace
-    engine: _Threads | _Dask | None = None
+    engine: ThreadEngine | DaskEngine | None = None
     tables: dict[int, Any] = {}  # the parts, when there is no folder
     steps_now = 0
     extras: dict[str, Any] = {}
@@ -1206,7 +1060,7 @@ def run_sweep(
     if folder is not None and keep and folder.exists():
         todo = [b for b in todo if b not in _parts(folder)]
     if todo:
-        engine = _Dask(workers, scheduler) if dask else _Threads()
+        engine = DaskEngine(workers, scheduler) if dask else ThreadEngine()
     try:
         if folder is not None:
             done = _open_folder(folder, manifest, keep, spec.batches)
@@ -1237,7 +1091,7 @@ def run_sweep(
         time.perf_counter() - t0,
         len(todo),
         engine.n if engine is not None else 0,
-        _Dask.name if dask else _Threads.name,
+        DaskEngine.name if dask else ThreadEngine.name,
         steps_now,
         extras,
     )

@@ -1,0 +1,280 @@
+"""Where the batches of a study run: threads of this process, or a Dask cluster.
+
+Both engines take a task ``task(data, batch)`` and a list of batch numbers and yield
+``(batch, result)`` as each finishes, keeping a few batches per worker in flight (so
+that an interrupt leaves little queued and the results do not pile up). The sweep
+(:mod:`evsim.studies.sweep`) and the range Monte Carlo
+(:mod:`evsim.studies.montecarlo`) run on them.
+
+- :class:`ThreadEngine`: one thread per CPU (the compiled loop releases the GIL). The
+  main thread waits in short slices, so that Ctrl-C reaches it at once; the tasks get a
+  stop event and end before their next run (:mod:`evsim.studies.threads`).
+- :class:`DaskEngine`: a local ``distributed.LocalCluster`` of worker processes, or an
+  existing cluster by its scheduler's address. ``data`` is pickled with every task;
+  a worker builds what the tasks share once (:func:`cached`).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import threading
+import uuid
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ThreadPoolExecutor, wait
+from typing import Any
+
+from ..errors import EvsimInputError
+from .threads import POLL_S
+
+#: A task: ``task(data, batch)``, in threads with a stop event as a third argument.
+Task = Callable[..., Any]
+#: Batches handed out ahead per worker thread: enough that no worker waits, few enough
+#: that an interrupt leaves little queued and the results do not pile up in memory.
+AHEAD_PER_WORKER = 2
+#: What a failed Dask batch's message says of what is kept, by default.
+RESUME_HINT = "the batches finished are kept: the same command again resumes"
+
+_CACHE: dict[tuple[Any, ...], Any] = {}
+_CACHE_LOCK = threading.Lock()
+
+
+def cached(key: tuple[Any, ...], make: Callable[[], Any]) -> Any:
+    """``make()``, remembered in this process under ``key`` (vehicles, cycles, specs,
+    Monte Carlo scenarios: the tasks of one study on one worker build each once)."""
+    with _CACHE_LOCK:
+        if key in _CACHE:
+            return _CACHE[key]
+    value = make()
+    with _CACHE_LOCK:
+        if len(_CACHE) > 4096:
+            _CACHE.clear()
+        _CACHE[key] = value
+    return value
+
+
+def cpus() -> int:
+    try:
+        return len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):  # pragma: no cover - not Linux
+        return os.cpu_count() or 1
+
+
+def peak_rss_mb() -> float | None:
+    """This process's peak resident memory [MB] (what a Dask worker reports)."""
+    try:
+        import resource
+    except ImportError:  # pragma: no cover - Windows
+        return None
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return peak / 2**20 if sys.platform == "darwin" else peak / 1024
+
+
+class ThreadEngine:
+    """Batches in threads of this process (the compiled loop releases the GIL). The
+    main thread waits in short slices, so that Ctrl-C reaches it at once; the batches
+    then stop before their next run (:mod:`evsim.studies.threads`)."""
+
+    name = "thread"
+
+    def __init__(self) -> None:
+        self.n = cpus()
+        self.stop = threading.Event()
+        self.pool = ThreadPoolExecutor(max_workers=self.n, thread_name_prefix="evsim-sweep")
+
+    def results(
+        self,
+        task: Task,
+        data_for: Callable[[int], Any],
+        batches: Sequence[int],
+        label: str = "sweep",
+        hint: str = RESUME_HINT,
+    ) -> Iterator[tuple[int, Any]]:
+        """``task(data_for(b), b, stop)`` for each batch ``b``, yielded as ``(b,
+        result)`` in the order they finish (``label`` and ``hint`` as for
+        :meth:`DaskEngine.results`)."""
+        todo = iter(batches)
+        pending: dict[Future, int] = {}
+
+        def fill() -> None:
+            while len(pending) < AHEAD_PER_WORKER * self.n:
+                b = next(todo, None)
+                if b is None:
+                    return
+                pending[self.pool.submit(task, data_for(b), b, self.stop)] = b
+
+        fill()
+        while pending:
+            done, _ = wait(pending, timeout=POLL_S, return_when=FIRST_COMPLETED)
+            for f in sorted(done, key=pending.__getitem__):
+                yield pending.pop(f), f.result()
+            fill()
+
+    def peak_mb(self) -> float | None:
+        return None  # the workers are this process
+
+    def close(self) -> None:
+        self.stop.set()
+        self.pool.shutdown(wait=False, cancel_futures=True)
+
+
+def _quiet_dask_logs() -> Callable[[], None]:
+    """Silence Dask's log lines in this process (a key rescheduled, a worker lost: what
+    fails a sweep ends in one line of its own); the function that restores them."""
+    import logging
+
+    import distributed  # noqa: F401  (its loggers set up)
+
+    names = ["distributed"] + [
+        n for n in logging.root.manager.loggerDict if n.startswith("distributed.")
+    ]
+    levels = {n: logging.getLogger(n).level for n in names}
+    for n in names:
+        logging.getLogger(n).setLevel(logging.CRITICAL)
+
+    def restore() -> None:
+        for n, level in levels.items():
+            logging.getLogger(n).setLevel(level)
+
+    return restore
+
+
+def check_address(address: str) -> None:
+    """Refuse a scheduler address Dask cannot connect to before a client is made (a
+    client of a bad scheme hangs at exit)."""
+    from distributed.comm.addressing import parse_address
+    from distributed.comm.registry import backends
+
+    scheme, where = parse_address(address) if isinstance(address, str) else ("", "")
+    if not where or scheme not in backends:
+        raise EvsimInputError(
+            f"not a Dask scheduler address like tcp://host:8786 (schemes: "
+            f"{', '.join(sorted(backends))})",
+            source=str(address),
+            field="--scheduler",
+        )
+
+
+class DaskEngine:
+    """Batches on a Dask cluster: a local one of ``workers`` processes, or ``scheduler``."""
+
+    name = "dask"
+
+    def __init__(self, workers: int | None, scheduler: str | None) -> None:
+        try:
+            from distributed import Client, LocalCluster
+        except ImportError:  # pragma: no cover - a dependency of the package
+            raise EvsimInputError("needs dask.distributed: pip install distributed") from None
+        self.field = "--scheduler" if scheduler is not None else "--workers"
+        self.where = scheduler or f"a local Dask cluster of {workers} processes"
+        if scheduler is not None:
+            check_address(scheduler)
+        self.restore_logs = _quiet_dask_logs()
+        self.cluster = None
+        try:
+            if scheduler is not None:
+                self.client = Client(scheduler, timeout="10s", set_as_default=False)
+            else:
+                self.cluster = LocalCluster(
+                    n_workers=workers,
+                    threads_per_worker=1,
+                    processes=True,
+                    dashboard_address=None,
+                    # its HTTP server (health, metrics) on a free port: the default,
+                    # 8787, taken, would warn
+                    scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
+                    silence_logs=50,  # logging.CRITICAL: none
+                )
+                self.client = Client(self.cluster, set_as_default=False)
+        except BaseException as exc:
+            self._close_cluster()
+            self.restore_logs()
+            if not isinstance(exc, (OSError, TimeoutError, ValueError, TypeError)):
+                raise
+            what = (
+                "reach the Dask scheduler"
+                if scheduler is not None
+                else "start a local Dask cluster"
+            )
+            raise EvsimInputError(
+                f"cannot {what}: {type(exc).__name__}: {exc}",
+                source=self.where,
+                field=self.field,
+            ) from None
+        info = self.client.scheduler_info().get("workers", {})
+        self.n = len(info)
+        self.threads = sum(int(w.get("nthreads", 1)) for w in info.values())
+        if scheduler is not None and not info:
+            import warnings
+
+            warnings.warn(
+                f"the Dask scheduler {scheduler} has no workers yet: the sweep waits for them",
+                UserWarning,
+                stacklevel=3,
+            )
+
+    def results(
+        self,
+        task: Task,
+        data_for: Callable[[int], Any],
+        batches: Sequence[int],
+        label: str = "sweep",
+        hint: str = RESUME_HINT,
+    ) -> Iterator[tuple[int, Any]]:
+        """``task(data_for(b), b)`` for each batch ``b`` on the cluster, yielded as
+        ``(b, result)`` in the order they finish. The tasks' keys start with
+        ``evsim-{label}``; a failed batch ends in one line that ends with ``hint``
+        (``data_for(b)`` is pickled with its task: keep it small)."""
+        from distributed import as_completed
+
+        token = uuid.uuid4().hex[:12]
+        todo = iter(batches)
+        keys: dict[str, int] = {}
+        done = as_completed(loop=self.client.loop)
+        ahead = max(AHEAD_PER_WORKER * self.threads, 4)
+
+        def submit() -> None:
+            b = next(todo, None)
+            if b is not None:
+                key = f"evsim-{label}-{token}-{b:06d}"
+                keys[key] = b
+                done.add(self.client.submit(task, data_for(b), b, key=key, pure=False))
+
+        b = -1
+        try:
+            for _ in range(ahead):
+                submit()
+            for fut in done:
+                b = keys.pop(fut.key)
+                rows = fut.result()
+                fut.release()
+                yield b, rows
+                submit()
+        except Exception as exc:  # a worker that died, the scheduler gone, evsim missing
+            raise EvsimInputError(
+                f"batch {b} failed on the Dask cluster ({type(exc).__name__}: {exc}); {hint}",
+                source=self.where,
+                field=self.field,
+            ) from None
+
+    def peak_mb(self) -> float | None:
+        try:
+            got = self.client.run(peak_rss_mb, on_error="ignore")
+        except Exception:  # a figure for the summary: never the sweep's failure
+            return None
+        values = [v for v in got.values() if isinstance(v, (int, float))]
+        return max(values) if values else None
+
+    def _close_cluster(self) -> None:
+        if self.cluster is not None:
+            self.cluster.close()
+            self.cluster = None
+
+    def close(self) -> None:
+        try:
+            self.client.close()
+        finally:
+            try:
+                self._close_cluster()
+            finally:
+                self.restore_logs()

@@ -54,7 +54,8 @@ def test_coastdown_aero_follows_air_density_on_the_road_not_on_the_dyno(bev):
 def test_rolling_resistance_follows_temperature_on_the_road(bev):
     v = 50 / 3.6
     a_n, b_n = 22.9 * 4.4482216152605, 0.346 * 4.4482216152605 / MPH
-    cold = evsim.simulate(bev, _cruise(v), ambient_c=0.0)
+    # (the drivetrain's heat balance off: the tyres alone; its drag is tested below)
+    cold = evsim.simulate(bev, _cruise(v), ambient_c=0.0, thermal="off")
     # ISO 28580: (A + B v) / (1 + 0.008 (0 - 20)) = (A + B v) * 1.19048.
     assert _steady(cold, "rolling_force_n") == pytest.approx((a_n + b_n * v) / 0.84, rel=5e-3)
     plain = evsim.simulate(bev, _cruise(v))  # no ambient given: the road load as published
@@ -162,7 +163,7 @@ def test_measured_climate_power_is_replaced_by_the_model_not_added(bev):
     # measurement's trapezoid differs from it by the last step only (< 0.1 %).
     off = evsim.simulate(bev, cyc)
     measured_wh = float(np.trapezoid(cyc.aux_power_w, cyc.time_s)) / 3600.0
-    expected = measured_wh + (250.0 + 150.0) * hours
+    expected = measured_wh + (250.0 + bev.hvac.blower_w) * hours
     assert off.summary["aux_energy_wh"] == pytest.approx(expected, rel=1e-3)
     # Model on: the model's energy (blower included) + base load, the measurement dropped.
     on = evsim.simulate(bev, cyc, cabin_setpoint_c=22.0)

@@ -167,6 +167,17 @@ def _run_options(args: argparse.Namespace) -> Any:
         "ambient_c": number("ambient_c", "--ambient-c"),
         "cabin_setpoint_c": number("cabin_setpoint_c", "--cabin-setpoint-c"),
         "rolling_scale": number("rolling_scale", "--rolling-scale"),
+        "cabin_start_c": number("cabin_start_c", "--cabin-start-c"),
+        "battery_start_c": number("battery_start_c", "--battery-start-c"),
+        "solar_w_per_m2": number("solar_w_per_m2", "--solar-w-per-m2"),
+        "relative_humidity": number("relative_humidity", "--relative-humidity"),
+        "fan": getattr(args, "fan", None),
+        "air": getattr(args, "air", None),
+        "thermal": getattr(args, "thermal", None),
+        "tyres": getattr(args, "tyres", None),
+        "road": getattr(args, "road", None),
+        "wind_mps": number("wind_mps", "--wind-mps"),
+        "wind_deg": number("wind_deg", "--wind-deg"),
         "aux": getattr(args, "aux", None),
         "hvac": getattr(args, "hvac", None),
         "mode": getattr(args, "mode", None),
@@ -214,8 +225,18 @@ def _parse_phases(text: str | None) -> list[int] | None:
     return out
 
 
+def _batch_failed(failures: list[Any], total: int, where: str) -> int:
+    """The exit status of a batch: 0, or 1 with one line on stderr saying how many of the
+    ``total`` files failed (their errors are in the results, ``where``)."""
+    if not failures:
+        return 0
+    sys.stdout.flush()
+    print(f"evsim: error: {len(failures)} of {total} files failed ({where})", file=sys.stderr)
+    return 1
+
+
 def _cmd_validate(args: argparse.Namespace) -> int:
-    from .studies.validation import ValidationResult, compare, load_trips
+    from .studies.validation import ValidationResult, compare_files
 
     vehicle = _vehicle_from_args(args)
     opts = _run_options(args)
@@ -238,9 +259,11 @@ def _cmd_validate(args: argparse.Namespace) -> int:
             raise EvsimInputError(
                 "its parent folder does not exist", source=args.plot_dir, field="--plot-dir"
             )
-    trips = load_trips(args.files, phases)
-    comps = compare(vehicle, trips, opts)
-    if plot_dir is not None:
+    # several files: one that cannot be read or simulated is listed with its error
+    comps, failures = compare_files(
+        vehicle, args.files, opts, phases, keep_going=len(args.files) > 1
+    )
+    if plot_dir is not None and comps:
         created = not plot_dir.exists()
         plot_dir.mkdir(exist_ok=True)
         names = _unique_stems([c.trip.name for c in comps])
@@ -259,8 +282,10 @@ def _cmd_validate(args: argparse.Namespace) -> int:
             if created:
                 shutil.rmtree(plot_dir, ignore_errors=True)
             raise
-    _print_result(ValidationResult(vehicle.name, comps), args.json)
-    return 0
+    _print_result(ValidationResult(vehicle.name, comps, failures=failures), args.json)
+    return _batch_failed(
+        failures, len(args.files), "see the JSON" if args.json else "see the table"
+    )
 
 
 def _unique_stems(names: list[str]) -> list[str]:
@@ -274,8 +299,14 @@ def _unique_stems(names: list[str]) -> list[str]:
 
 
 def _cmd_calibrate(args: argparse.Namespace) -> int:
-    from .studies.calibration import calibrate, calibrated_vehicle_yaml, parse_params
-    from .studies.validation import load_trips
+    from dataclasses import replace
+
+    from .studies.calibration import (
+        calibrate,
+        calibrated_vehicle_yaml,
+        parse_params,
+        usable_trips,
+    )
 
     params = parse_params(args.params)
     base = _vehicle_from_args(args)
@@ -283,9 +314,22 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
     phases = _parse_phases(args.phases)
     out_path = args.out or f"{base.name}-calibrated.yaml"
     targets = _check_outputs(args, (out_path, "--out"))
-    fit = load_trips(args.files, phases)
-    holdout = load_trips(args.holdout or [], phases)
+    # several files: one that cannot be used is left out and reported
+    given = len(args.files) + len(args.holdout or [])
+    fit, fit_failed = usable_trips(base, args.files, opts, phases, keep_going=given > 1)
+    if not fit:
+        if len(fit_failed) == 1:  # the one file to fit on: its own error
+            raise EvsimInputError(fit_failed[0].error)
+        raise EvsimInputError(
+            f"no file left to fit on: all {len(fit_failed)} failed; the first: "
+            f"{fit_failed[0].error}",
+            field="FILE",
+        )
+    holdout, holdout_failed = usable_trips(
+        base, args.holdout or [], opts, phases, fit=False, keep_going=given > 1
+    )
     res = calibrate(base, params, fit, holdout, opts)
+    res = replace(res, fit_failures=fit_failed, holdout_failures=holdout_failed)
     text = calibrated_vehicle_yaml(
         res,
         args.vehicle,
@@ -298,32 +342,41 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
         Path(p).write_text(text, encoding="utf-8")
 
     _write_all_or_none([(targets["--out"], _write)])
+    failed = fit_failed + holdout_failed
     if args.json:
         _print_result(res, True, output=out_path)
-        return 0
+        return _batch_failed(failed, given, "left out; see the JSON")
     _print_result(res, False)
     print(f"calibrated vehicle written to {out_path}")
-    return 0
+    return _batch_failed(failed, given, "left out; see the report")
 
 
 def _cmd_estimate(args: argparse.Namespace) -> int:
     from .simulation import DT_MAX_S, DT_MIN_S
-    from .studies.estimation import check_every, replay
-    from .studies.validation import load_trips
+    from .studies.estimation import EstimateBatch, OnlineEstimate, check_every, replay
+    from .studies.validation import each_file, load_trip
 
     vehicle = _vehicle_from_args(args)
     opts = _run_options(args)
     every = _float_arg(args.every, "--every")
+    phases = _parse_phases(args.phases)
+    files = list(args.files)
     plot_fmt = _plot_format(args.plot, "--plot") if args.plot else ""
     targets = _check_outputs(args, (args.plot, "--plot"))
-    (trip,) = load_trips([args.file], _parse_phases(args.phases))
-    if DT_MIN_S <= opts.dt_s <= DT_MAX_S:  # else the simulation reports the time step
-        check_every(every, opts.dt_s, trip.duration_s, field="--every")
-    est = replay(vehicle, trip, opts, every_s=every)
-    if args.plot:
-        _write_all_or_none([(targets["--plot"], lambda p: est.plot(p, fmt=plot_fmt))])
-    _print_result(est, args.json)
-    return 0
+
+    def one(file: str | Path) -> OnlineEstimate:
+        trip = load_trip(file, phases)
+        if DT_MIN_S <= opts.dt_s <= DT_MAX_S:  # else the simulation reports the time step
+            check_every(every, opts.dt_s, trip.duration_s, field="--every")
+        return replay(vehicle, trip, opts, every_s=every)
+
+    # several files: one that cannot be read, simulated or scored is listed with its error
+    done, failures = each_file(files, one, keep_going=len(files) > 1)
+    res: Any = done[0] if len(files) == 1 else EstimateBatch(vehicle.name, done, failures)
+    if args.plot and done:
+        _write_all_or_none([(targets["--plot"], lambda p: res.plot(p, fmt=plot_fmt))])
+    _print_result(res, args.json)
+    return _batch_failed(failures, len(files), "see the JSON" if args.json else "see the table")
 
 
 def _cmd_paper(args: argparse.Namespace) -> int:
@@ -561,6 +614,61 @@ def _add_condition_options(p: argparse.ArgumentParser) -> None:
         metavar="K",
         help="a factor on the rolling resistance (tyres, road surface), 0.2..5 (default 1)",
     )
+    p.add_argument(
+        "--cabin-start-c",
+        default=None,
+        help="cabin temperature at the start in degC (default: soaked at ambient)",
+    )
+    p.add_argument(
+        "--battery-start-c",
+        default=None,
+        help="pack temperature at the start in degC (default: measured, else ambient)",
+    )
+    p.add_argument(
+        "--solar-w-per-m2", default=None, help="sun on the glazing in W/m2 (default: none)"
+    )
+    p.add_argument(
+        "--fan",
+        default=None,
+        metavar="LEVEL",
+        help="climate fan level, e.g. low, mid, high (default: the vehicle's hvac.fan)",
+    )
+    p.add_argument(
+        "--air",
+        choices=("fresh", "recirculation"),
+        default=None,
+        help="climate air intake (default fresh)",
+    )
+    p.add_argument(
+        "--relative-humidity",
+        default=None,
+        metavar="RH",
+        help="ambient relative humidity 0..1, for the A/C's latent load (default 0.4)",
+    )
+    p.add_argument(
+        "--tyres",
+        choices=("summer", "all-season", "winter"),
+        default=None,
+        help="the tyres (default: the trip's metadata, else summer: the road load's)",
+    )
+    p.add_argument(
+        "--road",
+        choices=("dry", "wet", "snow"),
+        default=None,
+        help="the road surface (default: the trip's weather, else dry)",
+    )
+    p.add_argument("--wind-mps", default=None, help="wind speed in m/s (default 0)")
+    p.add_argument(
+        "--wind-deg",
+        default=None,
+        help="the wind's angle to the direction of travel, 0 head-on (default: any direction)",
+    )
+    p.add_argument(
+        "--thermal",
+        choices=("auto", "off"),
+        default=None,
+        help="off: no pack or drivetrain heat balance (pack at ambient, drivetrain warm)",
+    )
 
 
 def _add_measured_options(p: argparse.ArgumentParser) -> None:
@@ -684,9 +792,10 @@ def build_parser() -> argparse.ArgumentParser:
         "still needs at each moment (history, model, corrected model)",
     )
     es.add_argument(
-        "file",
+        "files",
+        nargs="+",
         metavar="FILE",
-        help="measured trip with battery power: TUM trip, ANL D3 test, generic CSV",
+        help="measured trips with battery power: TUM trip, ANL D3 test, generic CSV",
     )
     _add_vehicle_arg(es, MEASURED_VEHICLE)
     es.add_argument(

@@ -240,9 +240,34 @@ class Result:
                 "trace_short_s": float(self.totals["limited_below_trace_s"]),
                 "trace_short_km": max(self.schedule_distance_km - self.distance_km, 0.0),
                 "energy_balance_residual_pct": self.audit["residual_pct"],
+                **self.thermal_summary,
                 "breakdown_wh": self.breakdown_wh,
             }
         )
+
+    @property
+    def thermal_summary(self) -> dict[str, float | None]:
+        """The heat balances' figures (:mod:`evsim.physics.thermal`): pack temperature at
+        the start and end and its extremes, what the pack heater and cooler drew, the
+        drivetrain's end temperature and the work against its drag beyond the road
+        load's; None where the vehicle has no such balance or the run no ambient."""
+        t, v = self.totals, self.vehicle
+        on = bool(self.conditions.get("thermal", False))
+        pack = on and v.battery_thermal is not None
+        drive = on and v.drivetrain_thermal is not None
+        return {
+            "pack_temp_start_c": self.conditions.get("pack_start_c") if pack else None,
+            "pack_temp_end_c": float(t["pack_temp_end_c"]) if pack else None,
+            "pack_temp_min_c": float(t["pack_temp_min_c"]) if pack else None,
+            "pack_temp_max_c": float(t["pack_temp_max_c"]) if pack else None,
+            "pack_heat_wh": self._wh("pack_heat_j") if pack else None,
+            "pack_thermal_energy_wh": self._wh("pack_thermal_j") if pack else None,
+            "drivetrain_temp_start_c": (
+                self.conditions.get("drivetrain_start_c") if drive else None
+            ),
+            "drivetrain_temp_end_c": float(t["drivetrain_temp_end_c"]) if drive else None,
+            "cold_drag_energy_wh": self._wh("cold_drag_j") if drive else None,
+        }
 
     def to_pandas(self) -> pd.DataFrame:
         """The time series, one row per step, indexed by ``time_s``: the channels of

@@ -65,6 +65,13 @@ class Cycle:
     parked : numpy.ndarray or None
         1 where the vehicle stands switched off (a soak between test phases), else
         0: no base load, devices or climate control there. None: always on.
+    tyres, road : str or None
+        The tyres and the road surface the trip was driven on, where its metadata says
+        (:mod:`evsim.physics.road`); None: the road load's (summer tyres, dry).
+    climate_off : numpy.ndarray or None
+        1 where the vehicle stands on with its climate control off (a dynamometer
+        test's soak between phases), else 0: the base load stays, the cabin drifts.
+        None: the climate control as the run sets it throughout.
     """
 
     name: str
@@ -79,6 +86,9 @@ class Cycle:
     aux_is_climate: bool = False
     battery_temp_c: np.ndarray | None = None
     parked: np.ndarray | None = None
+    climate_off: np.ndarray | None = None
+    tyres: str | None = None
+    road: str | None = None
 
     @property
     def duration_s(self) -> float:
@@ -98,7 +108,8 @@ class Cycle:
     def repeat(self, times: int) -> Cycle:
         """The cycle driven ``times`` times back to back, as one schedule.
 
-        Every channel (grade, extra load, ambient, battery temperature, parked) repeats
+        Every channel (grade, extra load, ambient, battery temperature, parked, climate
+        off) repeats
         with the speed. Where the schedule does not end at the speed it starts with
         (a measured trip), each repeat begins 1 s after the previous one ends, so the
         speed ramps between them instead of jumping.
@@ -135,6 +146,7 @@ class Cycle:
             ambient_c=_tile(self.ambient_c),
             battery_temp_c=_tile(self.battery_temp_c),
             parked=_tile(self.parked),
+            climate_off=_tile(self.climate_off),
             title=f"{times} x {self.title or self.name}",
         )
 

@@ -14,7 +14,20 @@ from .cycles import Cycle, load_cycle
 from .errors import EvsimInputError
 from .physics.dynamics import rolling_temperature_factor
 from .physics.environment import air_density_kgpm3, barometric_pressure_pa
-from .physics.hvac import hvac_power_trace_w
+from .physics.hvac import (
+    HVAC_PARAMS,
+    blower_power_w,
+    humidity_ratio,
+    hvac_power_trace_w,
+    solar_gain_w,
+)
+from .physics.road import (
+    MAX_WIND_MPS,
+    SURFACE_FACTORS,
+    TYRE_FACTORS,
+    road_rolling_factor,
+    wind_along_path_mps,
+)
 from .plausible import MAX_AUX_POWER_W
 from .results import Result
 from .units import MPS_TO_KMH
@@ -80,9 +93,15 @@ def hvac_trace_w(
     dt_s: float,
     setpoint_c: float,
     on: np.ndarray | None = None,
+    *,
+    speed_mps: np.ndarray | None = None,
+    options: RunOptions | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Modelled climate-control load [W] and cabin temperature [degC] per step
-    (:mod:`evsim.physics.hvac`); ``on`` is 0 where the vehicle is parked and off."""
+    (:mod:`evsim.physics.hvac`); ``on`` is 0 where the vehicle is parked and off, or
+    the climate control off in a soak; ``speed_mps`` the speed (for the body's
+    conductance); ``options`` the cabin's start, the sun, the fan level, the air intake
+    and the humidity (:class:`RunOptions`)."""
     h = vehicle.hvac
     if h is None:
         raise EvsimInputError(
@@ -90,30 +109,66 @@ def hvac_trace_w(
             source=vehicle.origin,
             field="hvac",
         )
-    cabin0 = float(ambient_c[0]) if h.cabin_start_c is None else h.cabin_start_c
-    power = np.empty(ambient_c.size)
-    cabin = np.empty(ambient_c.size)
-    on_arr = np.ones(ambient_c.size) if on is None else np.ascontiguousarray(on, dtype=np.float64)
+    o = options or RunOptions()
+    n = ambient_c.size
+    if o.cabin_start_c is not None:
+        cabin0 = float(o.cabin_start_c)
+    else:
+        cabin0 = float(ambient_c[0]) if h.cabin_start_c is None else h.cabin_start_c
+    level = o.fan if o.fan is not None else h.fan
+    air = 0.0
+    blower = h.blower_w
+    if h.fan_air_kg_per_s:
+        if level not in h.fan_air_kg_per_s:
+            raise EvsimInputError(
+                f"not a fan level of this vehicle (levels: {', '.join(h.fan_air_kg_per_s)})",
+                field="fan",
+                value=level,
+            )
+        air = h.fan_air_kg_per_s[level]
+        blower = blower_power_w(h.blower_w, air, h.fan_air_kg_per_s[h.fan])
+    rh = DEFAULT_RELATIVE_HUMIDITY if o.relative_humidity is None else o.relative_humidity
+    hp = np.zeros(1, dtype=HVAC_PARAMS)
+    for name, value in {
+        "ua_w_per_k": h.ua_w_per_k,
+        "heat_capacity_j_per_k": h.heat_capacity_j_per_k,
+        "occupant_w": h.occupant_w,
+        "tau_s": h.control_time_constant_s,
+        "heater_max_w": h.heater_max_w,
+        "heater_cop": h.heater_cop,
+        "cooler_max_w": h.cooler_max_w,
+        "cooler_cop": h.cooler_cop,
+        "blower_w": blower,
+        "loop_heat_capacity_j_per_k": h.loop_heat_capacity_j_per_k,
+        "core_ua_w_per_k": h.core_ua_w_per_k,
+        "loop_max_c": h.loop_max_c,
+        "loop_tau_s": h.loop_time_constant_s,
+        "air_kg_per_s": air,
+        "fresh_share": (1.0 - h.recirculation_share) if o.air == "recirculation" else 1.0,
+        "envelope_area_m2": h.envelope_area_m2,
+        "evaporator_c": h.evaporator_c,
+        "condenser_approach_k": h.condenser_approach_k,
+        "cooler_second_law_efficiency": h.cooler_second_law_efficiency or 0.0,
+        "humidity_ratio": humidity_ratio(float(np.mean(ambient_c)), rh),
+    }.items():
+        hp[name] = value
+    irradiance = 0.0 if o.solar_w_per_m2 is None else float(o.solar_w_per_m2)
+    solar = np.full(
+        n, h.solar_w + solar_gain_w(irradiance, h.glazing_area_m2, h.glazing_transmittance)
+    )
+    power = np.empty(n)
+    cabin = np.empty(n)
+    on_arr = np.ones(n) if on is None else np.ascontiguousarray(on, dtype=np.float64)
+    speed = np.zeros(n) if speed_mps is None else np.ascontiguousarray(speed_mps, dtype=np.float64)
     hvac_power_trace_w(
         np.ascontiguousarray(ambient_c, dtype=np.float64),
         on_arr,
+        speed,
+        solar,
+        hp,
         float(setpoint_c),
         cabin0,
         float(dt_s),
-        h.ua_w_per_k,
-        h.heat_capacity_j_per_k,
-        h.solar_w,
-        h.occupant_w,
-        h.control_time_constant_s,
-        h.heater_max_w,
-        h.heater_cop,
-        h.cooler_max_w,
-        h.cooler_cop,
-        h.blower_w,
-        h.loop_heat_capacity_j_per_k,
-        h.core_ua_w_per_k,
-        h.loop_max_c,
-        h.loop_time_constant_s,
         power,
         cabin,
     )
@@ -129,9 +184,11 @@ def build_inputs(
     ambient_c: float | None,
     setpoint_c: float | None,
     rolling_scale: float = 1.0,
+    options: RunOptions | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None, dict[str, Any]]:
     """The loop's per-step inputs for a cycle (:data:`evsim.core.layouts.INPUTS`;
-    ``rolling_scale``: :attr:`RunOptions.rolling_scale`).
+    ``rolling_scale``: :attr:`RunOptions.rolling_scale`; the start temperatures and the
+    climate-control conditions from ``options``, default :class:`RunOptions`'s).
 
     Returns the time grid [s], the input array, the modelled climate load [W] (None
     when the model is off) and the run's conditions (for :class:`Result`).
@@ -184,7 +241,15 @@ def build_inputs(
             rl.coastdown.reference_air_density_kgpm3 if coast else v.environment.air_density_kgpm3
         )
         inputs["rolling_factor"] = 1.0
-    inputs["rolling_factor"] *= rolling_scale
+    o_road = options or RunOptions()
+    tyres = o_road.tyres or c.tyres or "summer"
+    surface = o_road.road or c.road or "dry"
+    road_factor = road_rolling_factor(tyres, surface)
+    inputs["rolling_factor"] *= rolling_scale * road_factor
+    if o_road.wind_mps > 0.0 and o_road.wind_deg is not None:
+        inputs["wind_mps"] = wind_along_path_mps(o_road.wind_mps, o_road.wind_deg)
+    elif o_road.wind_mps > 0.0:
+        inputs["wind_any_direction_mps"] = o_road.wind_mps
 
     # The cell takes the measured battery temperature, else the ambient (there is no
     # thermal model of the pack).
@@ -198,21 +263,58 @@ def build_inputs(
 
     hvac_w = None
     if setpoint_c is not None:
-        hvac_w, _ = hvac_trace_w(v, np.broadcast_to(amb, t.shape), dt_s, setpoint_c, on)
+        climate_on = (
+            on
+            if c.climate_off is None
+            else on
+            * (c.resample_series(dt_s, np.asarray(c.climate_off, dtype=np.float64), 0.0) < 0.5)
+        )
+        hvac_w, _ = hvac_trace_w(
+            v,
+            np.broadcast_to(amb, t.shape),
+            dt_s,
+            setpoint_c,
+            climate_on,
+            speed_mps=vref,
+            options=options,
+        )
         inputs["aux_extra_w"] += hvac_w
 
     amb_mean = float(np.mean(amb))
+    inputs["ambient_c"] = amb
+    o = options or RunOptions()
+    amb0 = float(np.ravel(amb)[0])
+    if o.battery_start_c is not None:
+        pack0 = float(o.battery_start_c)
+    elif c.battery_temp_c is not None:
+        pack0 = float(c.battery_temp_c[0])  # the measured one
+    else:
+        pack0 = amb0 if ambient_given else v.battery.reference_temperature_c
     conditions = {
+        # the heat balances run when the run has an ambient temperature
+        "thermal": bool(ambient_given) and o.thermal != "off",
+        "pack_start_c": pack0,
+        "drivetrain_start_c": amb0 if o.drivetrain_start_c is None else o.drivetrain_start_c,
         "ambient_c": amb_mean if ambient_given else None,
         "cabin_setpoint_c": setpoint_c,
         "dynamometer": bool(c.dynamometer),
         "air_density_kgpm3": float(np.mean(inputs["air_density_kgpm3"])),
         "rolling_scale": float(rolling_scale),
+        "tyres": tyres,
+        "road": surface,
+        "road_rolling_factor": road_factor,
+        "wind_mps": float(o_road.wind_mps),
+        "wind_deg": o_road.wind_deg,
         "charger_efficiency": (v.charger.efficiency(amb_mean) if v.charger is not None else None),
     }
     return t, inputs, hvac_w, conditions
 
 
+DEFAULT_RELATIVE_HUMIDITY = 0.4
+"""Relative humidity of the ambient air when a run gives none: the SC03 test's 100
+grains of water per pound of dry air at 95 degF (40 CFR 86.161-00) is 40 %."""
+MAX_SOLAR_W_PER_M2 = 1400.0
+"""Most sun on the glazing a run may give [W/m2]: above the solar constant (1361)."""
 ROLLING_SCALE_RANGE = (0.2, 5.0)
 """Bounds of :attr:`RunOptions.rolling_scale`: from a fifth of the vehicle's rolling
 resistance to five times it, a check on the value given (the road factors of
@@ -275,6 +377,41 @@ class RunOptions:
         A factor on the rolling resistance, on the road and on a dynamometer alike: the
         tyres and the road surface (winter tyres, a wet or snowy road) against the
         vehicle's figures (1). Within :data:`ROLLING_SCALE_RANGE`.
+    battery_start_c : float, optional
+        Pack temperature at the start [degC] for the vehicle's ``battery_thermal`` heat
+        balance; default the trip's measured battery temperature, else the ambient (a
+        car soaked there).
+    drivetrain_start_c : float, optional
+        Drivetrain temperature at the start [degC] (``drivetrain_thermal``); default
+        the ambient (soaked). A warm car: the reference temperature of its road load.
+    thermal : {"auto", "off"}
+        ``"auto"``: the vehicle's heat balances of the pack and drivetrain
+        (``battery_thermal``, ``drivetrain_thermal``) run when the run has an ambient
+        temperature; ``"off"``: they do not (the pack at the ambient or measured
+        temperature, the drivetrain at its reference), as the label procedures hold it.
+    cabin_start_c : float, optional
+        Cabin temperature at the start [degC]; default the vehicle's
+        ``hvac.cabin_start_c``, else the ambient (a soaked car).
+    solar_w_per_m2 : float, optional
+        Sun on the glazing [W/m2] (``hvac.glazing_area_m2``, eq H10); default none.
+    fan : str, optional
+        Fan level (a key of ``hvac.fan_air_kg_per_s``); default ``hvac.fan``.
+    air : {"fresh", "recirculation"}
+        The air intake: fresh air, or ``hvac.recirculation_share`` recirculated.
+    relative_humidity : float, optional
+        Of the ambient air, 0..1, for the evaporator's latent load (eq H11); default
+        :data:`DEFAULT_RELATIVE_HUMIDITY`.
+    tyres : {"summer", "all-season", "winter"}, optional
+        The tyres (:data:`evsim.physics.road.TYRE_FACTORS`, eq R1); default the
+        cycle's (a trip's metadata), else summer tyres: the road load's.
+    road : {"dry", "wet", "snow"}, optional
+        The road surface (:data:`evsim.physics.road.SURFACE_FACTORS`, eq R1); default
+        the cycle's (a trip's weather), else dry.
+    wind_mps : float
+        Wind speed [m/s], 0..60, on top of ``environment.wind_speed_mps``.
+    wind_deg : float, optional
+        The wind's angle to the direction of travel [deg], 0 head-on, 180 from behind
+        (eq R2); None: unknown, the drag averaged over all directions (eq R3).
     mode : {"forward", "backward"}
         See :data:`MODES`.
     record : {"full", "summary"}
@@ -291,6 +428,18 @@ class RunOptions:
     cabin_setpoint_c: float | None = None
     hvac: str = "auto"
     rolling_scale: float = 1.0
+    battery_start_c: float | None = None
+    drivetrain_start_c: float | None = None
+    thermal: str = "auto"
+    cabin_start_c: float | None = None
+    solar_w_per_m2: float | None = None
+    fan: str | None = None
+    air: str = "fresh"
+    relative_humidity: float | None = None
+    tyres: str | None = None
+    road: str | None = None
+    wind_mps: float = 0.0
+    wind_deg: float | None = None
     mode: str = "forward"
     record: str = "full"
     stop: StopConditions | None = None
@@ -367,10 +516,16 @@ class Prepared:
         return float(self.options.aux_power_w)
 
     def loop_options(
-        self, *, soc_start: float | None = None, stop: StopConditions | None = None
+        self,
+        *,
+        soc_start: float | None = None,
+        stop: StopConditions | None = None,
+        conditions: dict[str, Any] | None = None,
     ) -> np.ndarray:
-        """The run's :data:`evsim.core.layouts.OPTIONS` record."""
+        """The run's :data:`evsim.core.layouts.OPTIONS` record (the heat balances' flag
+        and start temperatures from ``conditions``, default this run's)."""
         st = stop if stop is not None else (self.options.stop or StopConditions())
+        cond = self.conditions if conditions is None else conditions
         return layouts.record(
             layouts.OPTIONS,
             dt_s=self.dt_s,
@@ -382,6 +537,9 @@ class Prepared:
             speed_band_kmh=SPEED_BAND_KMH,
             speed_band_steps=round(SPEED_BAND_S / self.dt_s),
             backward=self.options.mode == "backward",
+            thermal=bool(cond.get("thermal", False)),
+            pack_start_c=float(cond.get("pack_start_c", 25.0)),
+            drivetrain_start_c=float(cond.get("drivetrain_start_c", 25.0)),
         )
 
     def run(
@@ -393,16 +551,18 @@ class Prepared:
         params: np.ndarray | None = None,
         soc_start: float | None = None,
         stop: StopConditions | None = None,
+        conditions: dict[str, Any] | None = None,
     ) -> tuple[int, str]:
         """Run the compiled loop (:func:`evsim.core.loop.run`) into ``out`` and ``totals``
-        (:func:`evsim.core.loop.allocate`), with this preparation's inputs, parameters
-        and initial SoC unless others are given. Returns the rows run and why it stopped."""
+        (:func:`evsim.core.loop.allocate`), with this preparation's inputs, parameters,
+        initial SoC and conditions (:func:`build_inputs`' last return) unless others are
+        given. Returns the rows run and why it stopped."""
         totals.view(np.float64)[:] = 0.0
         used = loop.run(
             self.compiled.params if params is None else params,
             self.compiled.tables,
             self.inputs if inputs is None else inputs,
-            self.loop_options(soc_start=soc_start, stop=stop),
+            self.loop_options(soc_start=soc_start, stop=stop, conditions=conditions),
             loop.new_state(),
             out,
             totals,
@@ -440,33 +600,72 @@ def _check(options: RunOptions, c: Cycle) -> None:
             value=o.aux_power_w,
         )
     _check_ambient(o.ambient_c, "ambient_c")
-    if o.hvac not in ("auto", "off"):
-        raise EvsimInputError("expected 'auto' or 'off'", field="hvac", value=o.hvac)
-    if o.cabin_setpoint_c is not None and not (
-        isinstance(o.cabin_setpoint_c, (int, float))
-        and not isinstance(o.cabin_setpoint_c, bool)
-        and 5.0 <= o.cabin_setpoint_c <= 35.0
+    _check_conditions(o)
+    if o.mode not in MODES:
+        raise EvsimInputError(f"expected one of {', '.join(MODES)}", field="mode", value=o.mode)
+    if o.record not in RECORDS:
+        raise EvsimInputError(
+            f"expected one of {', '.join(RECORDS)}", field="record", value=o.record
+        )
+
+
+def _in_range(x: Any, lo: float, hi: float) -> bool:
+    return (
+        isinstance(x, (int, float))
+        and not isinstance(x, bool)
+        and math.isfinite(x)
+        and lo <= x <= hi
+    )
+
+
+def _check_conditions(o: RunOptions) -> None:
+    """The run options of the conditions: climate control, start temperatures, sun,
+    humidity, air intake, road."""
+    for name, lo, hi, what in (
+        ("battery_start_c", -60.0, 120.0, "a temperature within -60..120 degC"),
+        ("drivetrain_start_c", -60.0, 120.0, "a temperature within -60..120 degC"),
+        ("cabin_start_c", -60.0, 80.0, "a temperature within -60..80 degC"),
+        ("solar_w_per_m2", 0.0, MAX_SOLAR_W_PER_M2, f"within 0..{MAX_SOLAR_W_PER_M2:g} W/m2"),
+        ("relative_humidity", 0.0, 1.0, "a share within 0..1"),
     ):
+        x = getattr(o, name)
+        if x is not None and not _in_range(x, lo, hi):
+            raise EvsimInputError(f"must be {what}", field=name, value=x)
+    if o.cabin_setpoint_c is not None and not _in_range(o.cabin_setpoint_c, 5.0, 35.0):
         raise EvsimInputError(
             "cabin set point must be within 5..35 degC",
             field="cabin_setpoint_c",
             value=o.cabin_setpoint_c,
         )
     lo, hi = ROLLING_SCALE_RANGE
-    if not (
-        isinstance(o.rolling_scale, (int, float))
-        and not isinstance(o.rolling_scale, bool)
-        and math.isfinite(o.rolling_scale)
-        and lo <= o.rolling_scale <= hi
-    ):
+    if not _in_range(o.rolling_scale, lo, hi):
         raise EvsimInputError(
             f"must be a number within {lo:g}..{hi:g}", field="rolling_scale", value=o.rolling_scale
         )
-    if o.mode not in MODES:
-        raise EvsimInputError(f"expected one of {', '.join(MODES)}", field="mode", value=o.mode)
-    if o.record not in RECORDS:
+    for name, allowed in (
+        ("hvac", ("auto", "off")),
+        ("air", ("fresh", "recirculation")),
+        ("thermal", ("auto", "off")),
+    ):
+        if getattr(o, name) not in allowed:
+            raise EvsimInputError(
+                f"expected {' or '.join(map(repr, allowed))}", field=name, value=getattr(o, name)
+            )
+    if o.fan is not None and not isinstance(o.fan, str):
+        raise EvsimInputError("must be a fan level name", field="fan", value=o.fan)
+    for name, known in (("tyres", TYRE_FACTORS), ("road", SURFACE_FACTORS)):
+        x = getattr(o, name)
+        if x is not None and x not in known:
+            raise EvsimInputError(f"expected one of {', '.join(known)}", field=name, value=x)
+    if not _in_range(o.wind_mps, 0.0, MAX_WIND_MPS):
         raise EvsimInputError(
-            f"expected one of {', '.join(RECORDS)}", field="record", value=o.record
+            f"must be a wind speed within 0..{MAX_WIND_MPS:g} m/s",
+            field="wind_mps",
+            value=o.wind_mps,
+        )
+    if o.wind_deg is not None and not _in_range(o.wind_deg, -360.0, 360.0):
+        raise EvsimInputError(
+            "must be an angle within -360..360 deg", field="wind_deg", value=o.wind_deg
         )
 
 
@@ -492,7 +691,15 @@ def prepare(
     device_w = v.aux_devices_power_w(devices)
     cv = v.compile()
     t, inputs, hvac_w, conditions = build_inputs(
-        v, cv, c, float(o.dt_s), float(o.aux_power_w), o.ambient_c, setpoint, float(o.rolling_scale)
+        v,
+        cv,
+        c,
+        float(o.dt_s),
+        float(o.aux_power_w),
+        o.ambient_c,
+        setpoint,
+        float(o.rolling_scale),
+        options=o,
     )
     return Prepared(v, c, cv, o, float(soc0), t, inputs, hvac_w, conditions, devices, device_w)
 

@@ -250,7 +250,8 @@ def test_a_header_cell_with_a_latin1_ellipsis_is_one_header_line(write_file):
     p = write_file("trip.csv", b"time_s,note\x85,speed_kmh\n0,a,0\n1,b,36\n")
     trip = read_trip(p)
     assert trip.speed_mps.tolist() == [0.0, 10.0]
-    assert trip.meta["columns"] == ["time_s", "note", "speed_kmh"]  # names are stripped
+    assert trip.meta["header"] == ["time_s", "note", "speed_kmh"]  # names are stripped
+    assert trip.meta["columns"] == {"time_s": "time_s", "speed_mps": "speed_kmh"}
 
 
 @pytest.mark.parametrize("lead", ["\u2028", "\x0c", "\x1e", "\x0b"])

@@ -195,7 +195,7 @@ def test_sample_copies_match_sources_md(measured_dir):
     listed = dict(
         (m.group(2), m.group(1)) for m in re.finditer(r"^([0-9a-f]{64})  (.+)$", text, re.MULTILINE)
     )
-    assert len(listed) == 13
+    assert len(listed) == 15
     assert ATTRIBUTION in text  # the D3 publisher's sentence, verbatim
     for rel, digest in listed.items():
         gz = measured_dir / f"{rel}.gz"

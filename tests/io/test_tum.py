@@ -75,7 +75,8 @@ def test_sample_distance_duration_temperatures_match_overview(sample_trip, name)
     km, minutes, bt0, bt1, amb0, cabin = OVERVIEW[name]
     assert trip.format == "tum"
     assert trip.name == name
-    assert len(trip.meta["columns"]) == N_COLUMNS[name]
+    assert len(trip.meta["header"]) == N_COLUMNS[name]
+    assert trip.meta["columns"]["speed_mps"] == "Velocity [km/h]"
     # The publisher's distance sums speed at 10 Hz; trapezoid vs rectangle rule differ by at
     # most one sample's travel at each end, v_max*dt <= 42 km/h*0.1 s ~ 1.2 m: 10 m allows it.
     assert trip.distance_km == pytest.approx(km, abs=0.010)
@@ -186,11 +187,16 @@ def test_negative_aircon_clipped(sample_trip):
 
 def test_columns_present_per_variant(sample_trip):
     a01, a03, b02 = sample_trip("TripA01"), sample_trip("TripA03"), sample_trip("TripB02")
-    assert "Heating Power LIN [W]" in a01.meta["columns"]
-    assert "Heating Power LIN [W]" not in a03.meta["columns"]
-    assert "max. SoC [%)" in a03.meta["columns"]
-    assert "Ambient Temperature Sensor [°C]" in b02.meta["columns"]
-    assert b02.meta["columns"].count("Temperature Vent right [°C]") == 2
+    assert "Heating Power LIN [W]" in a01.meta["header"]
+    assert "Heating Power LIN [W]" not in a03.meta["header"]
+    assert "max. SoC [%)" in a03.meta["header"]
+    assert "Ambient Temperature Sensor [°C]" in b02.meta["header"]
+    assert b02.meta["header"].count("Temperature Vent right [°C]") == 2
+    # the channel -> column taken; of the two ambient sensors the first alias
+    assert a01.meta["columns"]["heating_power_lin"] == "Heating Power LIN [W]"
+    assert "heating_power_lin" not in a03.meta["columns"]
+    assert b02.meta["columns"]["ambient_c"] == "Ambient Temperature [°C]"
+    assert b02.meta["columns"]["soc"] == "SoC [%]"
 
 
 # --------------------------------------------------------------------------- synthetic files
@@ -217,7 +223,7 @@ def test_charging_current_gives_negative_power(write_tum):
 
 
 def test_header_variants(write_tum):
-    # Typo, trailing spaces, another case, a duplicated header (the first one counts),
+    # Typo, trailing spaces, another case beside the exact name (the exact one counts),
     # UTF-8 instead of latin-1.
     header = [
         "Time [s] ",
@@ -233,8 +239,15 @@ def test_header_variants(write_tum):
     ]
     rows = [[0.1 * i, 18.0, 99.0, 90, 0, 400, -5, 50, 0.25, 12.5] for i in range(4)]
     for enc in ("latin-1", "utf-8"):
-        trip = read_tum(write_tum(f"TripV_{enc}.csv", header, rows, encoding=enc))
-        assert trip.speed_mps == pytest.approx(np.full(4, 5.0))  # the first velocity column
+        with pytest.warns(MeasuredDataWarning) as caught:
+            trip = read_tum(write_tum(f"TripV_{enc}.csv", header, rows, encoding=enc))
+        said = [str(w.message) for w in caught]
+        assert any(
+            "speed_mps read from column 'Velocity [km/h]'; column 'velocity [KM/H]' left out" in m
+            for m in said
+        ), said
+        assert any("soc read from column 'SoC [%)' (expected 'SoC [%]')" in m for m in said)
+        assert trip.speed_mps == pytest.approx(np.full(4, 27.5))  # the exact name: 99 km/h
         assert trip.soc == pytest.approx(np.full(4, 0.5))
         assert trip.battery_power_w == pytest.approx(np.full(4, 2000.0))
         # no heating column: aux is the air conditioning alone

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from evsim.physics.hvac import (
+    HVAC_PARAMS,
     cabin_heat_loss_w,
     cabin_temperature_step_c,
     heater_core_heat_w,
@@ -19,6 +20,32 @@ from evsim.physics.hvac import (
 # The preset's parameters (bmw-i3-2014-rex.yaml, hvac section).
 UA, C_CAB, TAU, QMAX, QCOOL, COP_C, BLOWER = 90.0, 60_000.0, 300.0, 5500.0, 4000.0, 2.0, 150.0
 C_LOOP, UA_CORE, LOOP_MAX, TAU_LOOP = 23_000.0, 100.0, 85.0, 60.0
+
+
+def _params(**changes: float) -> np.ndarray:
+    """The preset's H1-H7 parameters as an HVAC_PARAMS record (no air flow, constant UA,
+    constant COP: the model without eq H8-H14), with ``changes``."""
+    hp = np.zeros(1, dtype=HVAC_PARAMS)
+    values = {
+        "ua_w_per_k": UA,
+        "heat_capacity_j_per_k": C_CAB,
+        "tau_s": TAU,
+        "heater_max_w": QMAX,
+        "heater_cop": 1.0,
+        "cooler_max_w": QCOOL,
+        "cooler_cop": COP_C,
+        "blower_w": BLOWER,
+        "loop_heat_capacity_j_per_k": C_LOOP,
+        "core_ua_w_per_k": UA_CORE,
+        "loop_max_c": LOOP_MAX,
+        "loop_tau_s": TAU_LOOP,
+        "fresh_share": 1.0,
+        "evaporator_c": 5.0,
+        "condenser_approach_k": 15.0,
+    }
+    for k, v in {**values, **changes}.items():
+        hp[k] = v
+    return hp
 
 
 def _trace(
@@ -35,23 +62,12 @@ def _trace(
     hvac_power_trace_w(
         amb,
         np.ones(n),
+        np.zeros(n),
+        np.full(n, solar),
+        _params(occupant_w=occupant),
         setpoint_c,
         ambient_c if cabin0 is None else cabin0,
         dt,
-        UA,
-        C_CAB,
-        solar,
-        occupant,
-        TAU,
-        QMAX,
-        1.0,
-        QCOOL,
-        COP_C,
-        BLOWER,
-        C_LOOP,
-        UA_CORE,
-        LOOP_MAX,
-        TAU_LOOP,
         p,
         cab,
     )
@@ -123,3 +139,85 @@ def test_hot_car_cools_within_capacity():
 def test_more_cold_more_power():
     e = [_trace(t, 22.0, 1800)[0].sum() for t in (20.0, 5.0, -10.0)]
     assert e[0] < e[1] < e[2]
+
+
+# ---- air, speed, sun and humidity (eq H8-H14) ---------------------------------------
+def test_air_side_terms_by_hand():
+    from evsim.physics.hvac import (
+        blower_power_w,
+        cooling_cop,
+        envelope_ua_w_per_k,
+        evaporator_capacity_w,
+        outside_film_coefficient_w_per_m2k,
+        saturation_humidity_ratio,
+        solar_gain_w,
+        ventilation_heat_loss_w,
+    )
+
+    # H8: 0.06 kg/s of fresh air, cabin 22, ambient -17: 0.06 * 1006 * 39 = 2354.04 W
+    assert ventilation_heat_loss_w(0.06, 1.0, 22.0, -17.0) == pytest.approx(2354.04)
+    assert ventilation_heat_loss_w(0.06, 0.2, 22.0, -17.0) == pytest.approx(0.2 * 2354.04)
+    # H9: McAdams h = 5.7 + 3.8 v; 12 m2 at 40 W/K standstill: inner resistance
+    # 12/40 - 1/5.7 = 0.124561; at 20 m/s h = 81.7, UA = 12 / (0.124561 + 1/81.7) = 87.72
+    assert outside_film_coefficient_w_per_m2k(20.0) == pytest.approx(81.7)
+    assert envelope_ua_w_per_k(40.0, 12.0, 0.0) == pytest.approx(40.0)
+    assert envelope_ua_w_per_k(40.0, 12.0, 20.0) == pytest.approx(87.72, rel=1e-4)
+    assert envelope_ua_w_per_k(40.0, 0.0, 20.0) == 40.0  # no area: constant
+    # H10: 850 W/m2 on 1.5 m2 at 0.6: 765 W
+    assert solar_gain_w(850.0, 1.5, 0.6) == pytest.approx(765.0)
+    # H12: Magnus at 5 degC, 610.94 exp(17.625 * 5 / 248.04) = 871.55 Pa;
+    # w = 0.622 * 871.55 / (101325 - 871.55) = 0.0053968
+    assert saturation_humidity_ratio(5.0) == pytest.approx(0.0053968, rel=1e-4)
+    # H11: 0.03 kg/s in at 35 degC and w = 0.0162 through a 5 degC evaporator:
+    # 0.03 (1006 * 30 + 2.45e6 (0.0162 - 0.0053968)) = 1699.4 W
+    assert evaporator_capacity_w(0.03, 35.0, 5.0, 0.0162) == pytest.approx(1699.4, rel=1e-3)
+    # H13: 0.4 * 278.15 / (35 + 15 - 5) = 2.4724
+    assert cooling_cop(35.0, 5.0, 15.0, 0.4) == pytest.approx(2.4724, rel=1e-4)
+    # H14: half the flow, an eighth of the power
+    assert blower_power_w(100.0, 0.03, 0.06) == pytest.approx(12.5)
+
+
+def test_steady_heating_holds_conduction_plus_fresh_air():
+    # -17 degC, set point 22, 0.06 kg/s of fresh air, standstill: after an hour the heat
+    # is (40 + 0.06 * 1006) * 39.2 - 100 W of occupant = 3834.0 W, drawn at COP 1, plus
+    # the blower (the 1 % covers the cabin's last approach to the set point).
+    n = 3600
+    p, cab = np.empty(n), np.empty(n)
+    hp = _params(ua_w_per_k=40.0, air_kg_per_s=0.06, occupant_w=100.0, blower_w=100.0)
+    hvac_power_trace_w(
+        np.full(n, -17.0), np.ones(n), np.zeros(n), np.zeros(n), hp, 22.2, -17.0, 1.0, p, cab
+    )
+    assert cab[-1] == pytest.approx(22.2, abs=0.05)
+    assert p[-1] == pytest.approx((40.0 + 0.06 * 1006.0) * 39.2 - 100.0 + 100.0, rel=0.01)
+    # the cold start: the heater's full 5.5 kW first
+    assert p[10] == pytest.approx(5500.0 + 100.0)
+
+
+def test_a_small_air_flow_limits_the_cooling_and_speed_raises_the_heat_loss():
+    n = 1800
+    hot = np.full(n, 35.0)
+    hp = _params(
+        ua_w_per_k=40.0,
+        air_kg_per_s=0.03,
+        cooler_second_law_efficiency=0.4,
+        humidity_ratio=0.0162,
+        blower_w=12.5,
+    )
+    p, cab = np.empty(n), np.empty(n)
+    hvac_power_trace_w(hot, np.ones(n), np.zeros(n), np.full(n, 765.0), hp, 22.2, 35.0, 1.0, p, cab)
+    # the evaporator's whole 1699.4 W (H11) over the COP 2.4724 (H13), plus the blower,
+    # throughout: the capacity, not the request, sets the power (0.1 %: the rounding of
+    # the hand values)
+    assert p.max() == pytest.approx(1699.4 / 2.4724 + 12.5, rel=1e-3)
+    assert p.min() == pytest.approx(p.max(), rel=1e-9)
+    assert cab[-1] > 22.2 + 2.0  # the cabin cannot be held at the set point
+    # heating at 20 m/s loses more through the body than at standstill (H9)
+    cold = np.full(n, -10.0)
+    hp = _params(ua_w_per_k=40.0, air_kg_per_s=0.03, envelope_area_m2=12.0)
+    p0, p1 = np.empty(n), np.empty(n)
+    hvac_power_trace_w(cold, np.ones(n), np.zeros(n), np.zeros(n), hp, 22.0, 22.0, 1.0, p0, cab)
+    hvac_power_trace_w(
+        cold, np.ones(n), np.full(n, 20.0), np.zeros(n), hp, 22.0, 22.0, 1.0, p1, cab
+    )
+    # steady: (87.72 - 40) W/K * 32 K = 1527 W more (2 % for the control's approach)
+    assert p1[-1] - p0[-1] == pytest.approx((87.72 - 40.0) * 32.0, rel=0.02)

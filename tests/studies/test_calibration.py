@@ -296,12 +296,16 @@ def test_calibrate_out_is_a_folder(run_cli, one_line_error, tmp_path, data):
     assert not any((tmp_path / "cal.yaml").iterdir())
 
 
-def test_calibrate_holdout_without_battery_power(run_cli, one_line_error, tmp_path, data):
+def test_calibrate_holdout_without_battery_power_is_left_out(
+    run_cli, one_line_error, tmp_path, data
+):
     bad = tmp_path / "speed_only.csv"
     bad.write_text("time_s,speed_kmh\n0,0\n10,20\n20,0\n", encoding="utf-8")
     proc = run_cli(
         "calibrate", data["udds700"], "--params", "base_load_w", "--holdout", bad, cwd=tmp_path
     )
-    assert proc.returncode == 1
-    one_line_error(proc.stderr, "speed_only.csv", "battery_power_w")
-    _no_output(tmp_path, "speed_only.csv")
+    assert proc.returncode == 1  # a file failed: the fit on the rest is still made
+    one_line_error(proc.stderr, "1 of 2 files failed")
+    line = next(ln for ln in proc.stdout.splitlines() if ln.startswith("left out"))
+    assert "held-out" in line and "speed_only.csv" in line and "battery_power_w" in line
+    assert (tmp_path / f"{BEV}-calibrated.yaml").is_file()

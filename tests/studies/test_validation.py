@@ -225,7 +225,9 @@ def test_validate_plot_dir_same_stem_twice_gives_two_plots(run_cli, tmp_path, sy
         assert p.read_bytes()[:8] == PNG_MAGIC
 
 
-def test_validate_bad_file_leaves_no_plot_dir(run_cli, one_line_error, tmp_path, syn_dir):
+def test_validate_bad_file_is_listed_and_only_the_good_one_plotted(
+    run_cli, one_line_error, tmp_path, syn_dir
+):
     proc = run_cli(
         "validate",
         syn_dir / "plain.csv",
@@ -234,7 +236,22 @@ def test_validate_bad_file_leaves_no_plot_dir(run_cli, one_line_error, tmp_path,
         tmp_path / "plots",
     )
     assert proc.returncode == 1
-    one_line_error(proc.stderr, "speed_only.csv", "battery_power_w")
+    one_line_error(proc.stderr, "1 of 2 files failed")
+    line = next(ln for ln in proc.stdout.splitlines() if ln.startswith("speed_only"))
+    assert "failed:" in line and "battery_power_w" in line
+    assert sorted(p.name for p in (tmp_path / "plots").iterdir()) == ["plain.png"]
+
+
+def test_validate_only_bad_files_leaves_no_plot_dir(run_cli, one_line_error, tmp_path, syn_dir):
+    proc = run_cli(
+        "validate",
+        syn_dir / "speed_only.csv",
+        tmp_path / "absent.csv",
+        "--plot-dir",
+        tmp_path / "plots",
+    )
+    assert proc.returncode == 1
+    one_line_error(proc.stderr, "2 of 2 files failed")
     assert not (tmp_path / "plots").exists()
 
 
@@ -556,12 +573,37 @@ def test_hvac_steady_state_matches_the_cabin_heat_balance(ambient_c):
     res = evsim.simulate(
         v, _steady_cycle(), dt_s=0.4, ambient_c=ambient_c, cabin_setpoint_c=setpoint
     )
-    # Steady state of the cabin (H1 with dT/dt = 0): the climate system supplies
-    # Q = UA (T_set - T_amb) - Q_occ - Q_sun, electrically |Q| / COP plus the blower.
-    # -5 degC: 90 * 27 - 100 = 2330 W heat -> 2480 W; 35 degC: -1270 W -> 635 + 150 W.
-    q = h.ua_w_per_k * (setpoint - ambient_c) - h.occupant_w - h.solar_w
-    cop = h.heater_cop if q > 0 else h.cooler_cop
-    expected = abs(q) / cop + h.blower_w
+    # Steady state of the cabin (H1 with dT/dt = 0) at 8 m/s: the body's conductance at
+    # that speed (H9) and the middle fan level's fresh air (H8) carry the heat
+    # Q = (UA_env(8) + m c_p)(T_set - T_amb) - Q_occ; heating draws Q at COP 1, cooling
+    # draws Q and the fresh air's water (H11) over the COP at 35 degC (H13); plus the
+    # blower.
+    from evsim.physics.hvac import (
+        CP_AIR_J_PER_KG_K,
+        H_FG_J_PER_KG,
+        cooling_cop,
+        envelope_ua_w_per_k,
+        humidity_ratio,
+        saturation_humidity_ratio,
+    )
+
+    m = h.fan_air_kg_per_s[h.fan]
+    ua = envelope_ua_w_per_k(h.ua_w_per_k, h.envelope_area_m2, 8.0) + m * CP_AIR_J_PER_KG_K
+    q = ua * (setpoint - ambient_c) - h.occupant_w
+    if q > 0:
+        expected = q / h.heater_cop + h.blower_w
+    else:
+        latent = (
+            m
+            * H_FG_J_PER_KG
+            * (humidity_ratio(ambient_c, 0.4) - saturation_humidity_ratio(h.evaporator_c))
+        )
+        cop = cooling_cop(
+            ambient_c, h.evaporator_c, h.condenser_approach_k, h.cooler_second_law_efficiency
+        )
+        # at most what the evaporator's air can give up (H11): here that binds
+        sensible = min(-q, m * CP_AIR_J_PER_KG_K * (ambient_c - h.evaporator_c))
+        expected = (sensible + latent) / cop + h.blower_w
     # The last 600 s: after ~10 cabin time constants (300 s) the pull toward the set point
     # has died out to e^-10; 1 % for the explicit 0.4 s steps.
     tail = res.hvac_power_w[-1500:]

@@ -80,10 +80,28 @@ PARAMS = _layout(
     "dcdc_efficiency",
     "lv_battery_efficiency",
     "base_load_w",
+    # pack heat balance (eq T1-T4): heat capacity, conductance, entropic coefficient,
+    # heater and cooler and their thermostats
+    "pack_heat_capacity_j_per_k",
+    "pack_ua_ambient_w_per_k",
+    "pack_entropic_coefficient_v_per_k",
+    "pack_heater_w",
+    "pack_heater_on_below_c",
+    "pack_heater_off_above_c",
+    "pack_cooler_w",
+    "pack_cooler_cop",
+    "pack_cooler_on_above_c",
+    "pack_cooler_off_below_c",
+    # drivetrain heat balance and viscous drag (eq T1, T5-T7), B in SI
+    "drivetrain_viscous_b_n_per_mps",
+    "drivetrain_heat_capacity_j_per_k",
+    "drivetrain_ua_ambient_w_per_k",
     flags=(
         "coastdown",  # the road load is the coast-down form, not eq 24-25 and 28
         "no_load_in_road_load",  # the coast-down road load holds the drive's no-load loss
         "maps_share_grid",  # machine and inverter maps on the same torque and speed grids
+        "pack_thermal",  # the vehicle has a pack heat balance
+        "drivetrain_thermal",  # ... and a drivetrain one
     ),
 )
 """Vehicle parameters, one record."""
@@ -97,7 +115,12 @@ OPTIONS = _layout(
     "trace_time_s",  # ... the schedule for this long (<= 0: never)
     "speed_band_kmh",  # the drive-trace tolerance band: +- this speed ...
     "speed_band_steps",  # ... about any point of the schedule within +- this many steps
-    flags=("backward",),  # the speed follows the trace (quasi-static), no driver
+    "pack_start_c",  # pack and drivetrain temperatures at the start [degC]
+    "drivetrain_start_c",
+    flags=(
+        "backward",  # the speed follows the trace (quasi-static), no driver
+        "thermal",  # the heat balances run (the run has an ambient temperature)
+    ),
 )
 """Options of one run, one record."""
 
@@ -109,6 +132,9 @@ INPUTS = _layout(
     "resistance_factor",  # cell R0, R1 at the cell temperature over the table's [-]
     "rolling_factor",  # rolling resistance at the tyre temperature over its reference [-]
     "vehicle_on",  # 1 while on, 0 while parked and switched off (no base load, devices)
+    "ambient_c",  # ambient temperature, for the heat balances [degC]
+    "wind_mps",  # wind along the path, from behind positive (eq 28, R2) [m/s]
+    "wind_any_direction_mps",  # a wind of unknown direction, averaged over all (R3) [m/s]
 )
 """Per-step inputs, a row a step."""
 
@@ -137,6 +163,10 @@ CHANNELS = _layout(
     "rolling_force_n",
     "grade_force_n",
     "grade_pct",
+    "pack_temp_c",
+    "drivetrain_temp_c",
+    "pack_thermal_power_w",  # the pack heater's and cooler's draw (in aux_power_w) [W]
+    "cold_drag_force_n",  # running resistance beyond the road load's (in rolling_force_n)
 )
 """Per-step outputs. Row k holds the state at the start of step k and the step's
 powers and forces; the last row filled holds the final state, with zero power."""
@@ -169,6 +199,13 @@ TOTALS = _layout(
     "speed_band_outside_steps",  # steps outside the drive-trace tolerance band
     "limited_below_trace_s",  # time the powertrain's limits held the car below the trace
     "stop_reason",  # index into :data:`STOP_REASONS`
+    "pack_heat_j",  # heat the cells gave off (eq T2 + T3)
+    "pack_thermal_j",  # drawn by the pack heater and cooler (in auxiliaries_j)
+    "cold_drag_j",  # work against the drag beyond the road load's (in rolling_j)
+    "pack_temp_end_c",
+    "pack_temp_min_c",
+    "pack_temp_max_c",
+    "drivetrain_temp_end_c",
 )
 """Accumulators of one run, one record."""
 
@@ -178,6 +215,10 @@ STATE = _layout(
     "soc",
     "polarisation_v",
     "lag_s",  # time on end the battery's limit has held the car below the trace
+    "pack_temp_c",
+    "drivetrain_temp_c",
+    "pack_heater_on",  # thermostat states (1 on, 0 off)
+    "pack_cooler_on",
 )
 """What carries over from one step to the next, one record."""
 
@@ -202,6 +243,11 @@ class Tables(NamedTuple):
     cell_r0_ohm: np.ndarray
     cell_r1_ohm: np.ndarray
     cell_c1_f: np.ndarray
+    thermal_grid_c: np.ndarray  # temperature grid of the thermal tables [degC], then:
+    pack_resistance_factor: np.ndarray  # cell R0, R1 over the cell table's [-]
+    pack_charge_share: np.ndarray  # charge power allowed over the voltage limit's [-]
+    pack_discharge_share: np.ndarray  # discharge power likewise [-]
+    drivetrain_drag_factor: np.ndarray  # viscous drag over the reference's (eq T6) [-]
 
 
 def record(layout: np.dtype, **values: float) -> np.ndarray:

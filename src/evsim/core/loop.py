@@ -39,8 +39,16 @@ def _start_row(row, inp, st) -> None:
 
 
 @compiled
-def _final_row(p, row, ocv_v: float, r0_ohm: float, v1_v: float) -> None:
-    """The last row: the final state, at rest electrically (zero power and current)."""
+def _start_temperatures(o, st, tot) -> None:
+    st.pack_temp_c = tot.pack_temp_min_c = tot.pack_temp_max_c = o.pack_start_c
+    st.drivetrain_temp_c = o.drivetrain_start_c
+    st.pack_heater_on = st.pack_cooler_on = 0.0
+
+
+@compiled
+def _final_row(p, row, st, tot, ocv_v: float, r0_ohm: float) -> None:
+    """The last row: the final state, at rest electrically (zero power and current);
+    the final state into the totals."""
     row.accel_mps2 = row.driver_command_pct = row.accel_cmd = row.brake_cmd = 0.0
     row.regen_brake_cmd = row.friction_brake_cmd = row.motor_torque_nm = 0.0
     row.motor_speed_rpm = row.motor_mech_power_w = row.motor_elec_power_w = 0.0
@@ -48,8 +56,12 @@ def _final_row(p, row, ocv_v: float, r0_ohm: float, v1_v: float) -> None:
     row.tractive_force_n = row.regen_force_n = row.friction_force_n = 0.0
     row.aero_force_n = row.rolling_force_n = row.grade_force_n = 0.0
     row.battery_voltage_v = pack_voltage_v(
-        terminal_voltage_v(ocv_v, r0_ohm, 0.0, v1_v), p.cells_series
+        terminal_voltage_v(ocv_v, r0_ohm, 0.0, st.polarisation_v), p.cells_series
     )
+    row.pack_temp_c, row.drivetrain_temp_c = st.pack_temp_c, st.drivetrain_temp_c
+    row.pack_thermal_power_w = row.cold_drag_force_n = 0.0
+    tot.soc_end = st.soc
+    tot.pack_temp_end_c, tot.drivetrain_temp_end_c = st.pack_temp_c, st.drivetrain_temp_c
 
 
 @compiled
@@ -84,22 +96,26 @@ def run(
     st.speed_mps = inputs[0].speed_ref_mps
     st.soc = tot.soc_start = o.soc_start
     st.pi_integral_mps_s = st.polarisation_v = st.lag_s = 0.0
+    _start_temperatures(o, st, tot)
     x_bmax = max_braking_force_n(p.mass_kg, p.adhesion_coefficient, p.gravity_mps2)
     dt, n, full = o.dt_s, inputs.shape[0], out.shape[0] == inputs.shape[0]
     for k in range(n):
         row = out[k if full else 0]
         inp = inputs[k]
-        ocv, r0, r1, c1 = s.cell_state(tb, st.soc, inp.resistance_factor)
+        r_factor, charge_share, discharge_share = s.pack_state(p, tb, o, st, inp)
+        ocv, r0, r1, c1 = s.cell_state(tb, st.soc, r_factor)
         _start_row(row, inp, st)
         s.trace_check(o, tot, inputs, k, st.speed_mps)
         tot.stop_reason = _stop_reason(o, st)
         if k == n - 1 or tot.stop_reason != STOP_END:
-            _final_row(p, row, ocv, r0, st.polarisation_v)
-            tot.steps, tot.soc_end = k + 1, st.soc
+            _final_row(p, row, st, tot, ocv, r0)
+            tot.steps = k + 1
             break
         v_ref_next = inputs[k + 1].speed_ref_mps
         # road load at the start of the step (eq 23-25, 28): the trace needs it backward
+        # (and a cold drivetrain's drag beyond the road load's, eq T5-T7)
         row.aero_force_n, row.rolling_force_n, row.grade_force_n = s.road_step(p, inp, st.speed_mps)
+        row.rolling_force_n += s.cold_drag_n(p, tb, o, st, row)
         # driver (eq 6), or the pedals the trace needs
         if o.backward:
             cmd, d_a, d_b = s.trace_step(p, row, v_ref_next, x_bmax, dt)
@@ -110,8 +126,10 @@ def run(
         # electrical limits and auxiliaries (eq 12); regeneration the battery cannot take
         w_m = motor_speed_radps(st.speed_mps, p.gear_ratio, p.wheel_radius_m)
         eta = s.drive_efficiency(p, tb, row.motor_torque_nm, w_m)
+        # (at the pack's temperature; its heater and cooler are auxiliaries too)
+        aux_w = s.aux_load_w(p, inp, o.aux_device_w) + s.pack_thermal_power_w(p, st, row)
         p_max, p_min, row.aux_power_w = s.limits_step(
-            p, st.soc, ocv - st.polarisation_v, r0, dt, s.aux_load_w(p, inp, o.aux_device_w)
+            p, st.soc, ocv - st.polarisation_v, r0, dt, aux_w, charge_share, discharge_share
         )
         if row.motor_torque_nm < 0.0:
             eta = s.shed_regen(p, tb, row, eta, row.aux_power_w, p_min)
@@ -130,6 +148,7 @@ def run(
         row.friction_brake_cmd = row.friction_force_n / x_bmax
         row.motor_speed_rpm = rpm_from_radps(w_m)
         s.account_step(p, tot, row, 0.5 * (st.speed_mps + v_next), chem_w, dt)
+        s.thermal_step(p, tb, o, st, tot, row, inp, chem_w, dt)
         below = v_ref_next - v_next
         st.lag_s = st.lag_s + dt if limited and below > o.trace_tolerance_mps else 0.0
         if (limited or d_a >= 1.0) and below > o.trace_tolerance_mps:

@@ -18,6 +18,9 @@ step                  block (equations)
                       traction cut back to the battery's limit
 :func:`battery_step`  battery (eq 13-18): current, voltage, RC state, SoC
 :func:`account_step`  energy accounting (eq 2-3, 19-20, 26)
+:func:`thermal_step`  pack and drivetrain heat balances (eq T1-T7, not in the
+                      paper; with :func:`pack_state`, :func:`pack_thermal_power_w`
+                      and :func:`cold_drag_n` at the start of the step)
 ====================  =======================================================
 
 A step reads the parameter record ``p`` (:data:`~evsim.core.layouts.PARAMS`), the
@@ -28,6 +31,8 @@ step's output row ``row`` (:data:`~evsim.core.layouts.CHANNELS`), the state
 """
 
 from __future__ import annotations
+
+import math
 
 from ..physics.auxiliaries import aux_power_demand_w
 from ..physics.battery import (
@@ -74,6 +79,14 @@ from ..physics.machine import (
     shaft_power_w,
     torque_envelope_nm,
 )
+from ..physics.road import direction_averaged_air_speed_square_mps2
+from ..physics.thermal import (
+    cold_running_force_n,
+    irreversible_heat_w,
+    lumped_temperature_step_c,
+    reversible_heat_w,
+    thermostat,
+)
 from ..physics.transmission import (
     motor_power_regen_w,
     motor_speed_radps,
@@ -102,6 +115,47 @@ def cell_state(tb, soc: float, resistance_factor: float) -> tuple[float, float, 
         interp_at(tb.cell_r1_ohm, i, w) * resistance_factor,
         interp_at(tb.cell_c1_f, i, w),
     )
+
+
+@compiled
+def pack_state(p, tb, o, st, inp) -> tuple[float, float, float]:
+    """The cell resistance factor and the shares of the charge and discharge power limits
+    the battery management allows, at the pack's temperature (its heat balance on); else
+    the step's input factor (the measured or ambient temperature) and no derating."""
+    if not (o.thermal and p.pack_thermal):
+        return inp.resistance_factor, 1.0, 1.0
+    i, w = find_interval(tb.thermal_grid_c, st.pack_temp_c)
+    return (
+        interp_at(tb.pack_resistance_factor, i, w),
+        interp_at(tb.pack_charge_share, i, w),
+        interp_at(tb.pack_discharge_share, i, w),
+    )
+
+
+@compiled
+def pack_thermal_power_w(p, st, row) -> float:
+    """What the pack heater and cooler draw from the battery while on [W] (eq T4); into
+    ``row.pack_thermal_power_w``."""
+    w = 0.0
+    if st.pack_heater_on > 0.5:
+        w += p.pack_heater_w
+    if st.pack_cooler_on > 0.5:
+        w += p.pack_cooler_w / p.pack_cooler_cop
+    row.pack_thermal_power_w = w
+    return w
+
+
+@compiled
+def cold_drag_n(p, tb, o, st, row) -> float:
+    """Running resistance beyond the road load's at the drivetrain's temperature (eq T7)
+    [N], at the step's start speed ``row.speed_mps``; 0 without its heat balance. Into
+    ``row.cold_drag_force_n``."""
+    f = 0.0
+    if o.thermal and p.drivetrain_thermal:
+        factor = interp1(tb.thermal_grid_c, tb.drivetrain_drag_factor, st.drivetrain_temp_c)
+        f = cold_running_force_n(p.drivetrain_viscous_b_n_per_mps * row.speed_mps, 1.0, factor)
+    row.cold_drag_force_n = f
+    return f
 
 
 # ---- driver -----------------------------------------------------------------------------
@@ -234,15 +288,25 @@ def drive_power_w(p, tb, mech_w: float, eta: float, speed_radps: float) -> float
 # ---- electrical limits ------------------------------------------------------------------
 @compiled
 def limits_step(
-    p, soc: float, source_v: float, r0_ohm: float, dt_s: float, aux_w: float
+    p,
+    soc: float,
+    source_v: float,
+    r0_ohm: float,
+    dt_s: float,
+    aux_w: float,
+    charge_share: float = 1.0,
+    discharge_share: float = 1.0,
 ) -> tuple[float, float, float]:
     """Pack power limits [W]: discharge (>= 0) and charge (<= 0), from the cut-off
-    voltages and from the charge left (so that SoC stays within 0..1); and the
-    auxiliary load [W] the pack can feed (an empty pack cannot feed it either)."""
+    voltages (times the shares the battery management allows at the pack's temperature)
+    and from the charge left (so that SoC stays within 0..1); and the auxiliary load [W]
+    the pack can feed (an empty pack cannot feed it either)."""
     n_cells = p.cells_series * p.cells_parallel
     p_max_c, p_min_c = cell_power_limits_w(
         source_v, r0_ohm, p.cell_voltage_min_v, p.cell_voltage_max_v
     )
+    p_max_c *= discharge_share
+    p_min_c *= charge_share
     i_hi, i_lo = charge_limited_currents_a(soc, p.cell_capacity_ah, p.coulombic_efficiency, dt_s)
     p_max = min(p_max_c, terminal_power_w(source_v, r0_ohm, i_hi)) * n_cells
     p_min = max(p_min_c, terminal_power_w(source_v, r0_ohm, i_lo)) * n_cells
@@ -294,15 +358,29 @@ def shed_regen(p, tb, row, eta: float, p_aux: float, p_min: float) -> float:
 @compiled
 def road_step(p, inp, speed_mps: float) -> tuple[float, float, float]:
     """Aerodynamic, rolling and grade resistance [N] at the start of the step (eq 23-25, 28;
-    or the coast-down form, whose C term follows the air density)."""
+    or the coast-down form, whose C term follows the air density), with the wind along
+    the path, or a wind of unknown direction averaged over all (eq R2-R3)."""
     angle = grade_angle_rad(inp.grade_pct)
     f_grade = grade_resistance_n(p.mass_kg, p.gravity_mps2, angle)
+    wind = p.wind_speed_mps + inp.wind_mps
+    if inp.wind_any_direction_mps > 0.0:
+        # drag at the air speed whose square is the average over the directions
+        air = math.sqrt(
+            direction_averaged_air_speed_square_mps2(speed_mps, inp.wind_any_direction_mps)
+        )
+        wind = 0.0
+    else:
+        air = speed_mps
     if p.coastdown:
-        f_aero = coastdown_aero_n(
-            speed_mps,
-            p.coastdown_c_n_per_mps2,
-            inp.air_density_kgpm3,
-            p.coastdown_air_density_kgpm3,
+        rel = air - wind
+        f_aero = math.copysign(
+            coastdown_aero_n(
+                abs(rel),
+                p.coastdown_c_n_per_mps2,
+                inp.air_density_kgpm3,
+                p.coastdown_air_density_kgpm3,
+            ),
+            rel,
         )
         f_roll = (
             coastdown_force_n(speed_mps, p.coastdown_a_n, p.coastdown_b_n_per_mps, 0.0)
@@ -314,11 +392,7 @@ def road_step(p, inp, speed_mps: float) -> tuple[float, float, float]:
         )
         f_roll = rolling_resistance_n(crr, p.mass_kg, p.gravity_mps2, angle) * inp.rolling_factor
         f_aero = aerodynamic_drag_n(
-            inp.air_density_kgpm3,
-            p.frontal_area_m2,
-            p.drag_coefficient,
-            speed_mps,
-            p.wind_speed_mps,
+            inp.air_density_kgpm3, p.frontal_area_m2, p.drag_coefficient, air, wind
         )
     return f_aero, f_roll, f_grade
 
@@ -526,6 +600,73 @@ def account_step(p, tot, row, v_avg_mps: float, chemical_w: float, dt_s: float) 
     released = -(inertia_n + row.grade_force_n) * ds
     if released > 0.0:
         tot.released_j += released
+
+
+# ---- heat balances ----------------------------------------------------------------------
+@compiled
+def thermal_step(p, tb, o, st, tot, row, inp, chemical_w: float, dt_s: float) -> None:
+    """The pack's and the drivetrain's temperatures over the step (eq T1-T7).
+
+    The pack takes the cells' irreversible and reversible heat and its heater's (less
+    what its cooler takes) and exchanges heat with the ambient; the thermostats switch
+    for the next step. The drivetrain takes the transmission loss and the work against
+    the oil's drag beyond the reference's (the drag at the reference is in the road
+    load, and its heat balanced at that temperature) and exchanges heat with the
+    ambient.
+    Writes the temperatures into ``row`` and the heat and extremes into ``tot``.
+    """
+    row.pack_temp_c = st.pack_temp_c
+    row.drivetrain_temp_c = st.drivetrain_temp_c
+    if not o.thermal:
+        return
+    amb = inp.ambient_c
+    if p.pack_thermal:
+        q_cells = irreversible_heat_w(chemical_w, row.battery_power_w) + reversible_heat_w(
+            row.battery_current_a,
+            st.pack_temp_c,
+            p.pack_entropic_coefficient_v_per_k,
+            p.cells_series,
+        )
+        q = q_cells
+        if st.pack_heater_on > 0.5:
+            q += p.pack_heater_w
+        if st.pack_cooler_on > 0.5:
+            q -= p.pack_cooler_w
+        tot.pack_heat_j += q_cells * dt_s
+        tot.pack_thermal_j += row.pack_thermal_power_w * dt_s
+        st.pack_temp_c = lumped_temperature_step_c(
+            st.pack_temp_c, q, amb, p.pack_ua_ambient_w_per_k, p.pack_heat_capacity_j_per_k, dt_s
+        )
+        on = p.pack_heater_w > 0.0 and thermostat(
+            st.pack_heater_on > 0.5,
+            st.pack_temp_c,
+            p.pack_heater_on_below_c,
+            p.pack_heater_off_above_c,
+        )
+        st.pack_heater_on = 1.0 if on and inp.vehicle_on > 0.5 else 0.0
+        on = p.pack_cooler_w > 0.0 and thermostat(
+            st.pack_cooler_on > 0.5,
+            st.pack_temp_c,
+            p.pack_cooler_on_above_c,
+            p.pack_cooler_off_below_c,
+        )
+        st.pack_cooler_on = 1.0 if on and inp.vehicle_on > 0.5 else 0.0
+        tot.pack_temp_min_c = min(tot.pack_temp_min_c, st.pack_temp_c)
+        tot.pack_temp_max_c = max(tot.pack_temp_max_c, st.pack_temp_c)
+    if p.drivetrain_thermal:
+        v_avg = max(row.speed_mps + 0.5 * row.accel_mps2 * dt_s, 0.0)
+        extra_w = row.cold_drag_force_n * v_avg
+        # the gears' loss and the work against the oil's extra drag heat the oil
+        q = (1.0 - p.gear_efficiency) * abs(row.motor_mech_power_w) + max(extra_w, 0.0)
+        tot.cold_drag_j += extra_w * dt_s
+        st.drivetrain_temp_c = lumped_temperature_step_c(
+            st.drivetrain_temp_c,
+            q,
+            amb,
+            p.drivetrain_ua_ambient_w_per_k,
+            p.drivetrain_heat_capacity_j_per_k,
+            dt_s,
+        )
 
 
 @compiled

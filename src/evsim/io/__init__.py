@@ -21,7 +21,7 @@ from collections.abc import Iterable
 from pathlib import Path
 
 from ..errors import EvsimInputError, MeasuredDataWarning
-from ._common import first_line, norm_name, read_bytes
+from ._common import column_key, first_line, has_unit_bracket, read_bytes
 from .anl_d3 import parse_anl_d3, read_anl_d3
 from .generic import parse_generic_csv, read_generic_csv
 from .gpx import parse_gpx, read_gpx
@@ -53,10 +53,15 @@ def _sniff(path: Path, raw: bytes) -> str:
         return "gpx"
     # the reader checks the encoding; a UTF-8 byte-order mark is not part of the header
     head = first_line(raw[:65536].removeprefix(b"\xef\xbb\xbf").decode("latin-1"))
-    cells = [norm_name(c) for c in head.replace("\t", ";").split(";")]
-    if ";" in head and "time[s]" in cells:
+    # a time column in seconds with its unit in brackets (as TUM and D3 write it, in any
+    # spelling that their readers take), where the generic CSV writes time_s
+    timed = any(
+        column_key(c) == ("time", "s") and has_unit_bracket(c)
+        for c in head.replace("\t", ";").split(";")
+    )
+    if ";" in head and timed:
         return "tum"
-    if "\t" in head and "time[sec]" in cells:
+    if "\t" in head and timed:
         return "anl_d3"
     return "generic"
 
@@ -66,7 +71,8 @@ def detect_format(path: str | Path) -> str:
 
     By extension (``.gpx``, also gzipped) or XML content -> ``"gpx"``; else by the header
     line: semicolons and ``Time [s]`` -> ``"tum"``; tabs and ``Time[sec]`` ->
-    ``"anl_d3"``; anything else -> ``"generic"``.
+    ``"anl_d3"`` (the time column in any spelling the readers take, its unit in
+    brackets: ``time (sec)``, ``Time [s]]``); anything else -> ``"generic"``.
     """
     return _sniff(Path(path), read_bytes(path))
 

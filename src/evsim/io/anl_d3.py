@@ -5,8 +5,11 @@ Advanced Powertrain Research Facility (APRF) at Argonne National Laboratory unde
 funding and guidance of the U.S. Department of Energy."
 
 A D3 ``<test> Test Data.txt`` is tab-separated with one header line and 10 Hz rows.
-Columns are matched by normalised name (case, spaces and underscores ignored); only the
-time and the dyno speed are required:
+Columns are matched tolerantly, as in :mod:`evsim.io.tum` (case, spaces, underscores,
+bracket style and unit spelling; a unit that converts, such as ``Dyno_Speed[km/h]``, is
+converted), with a :class:`~evsim.io.MeasuredDataWarning` naming the column taken when
+it is not the name below; ``meta["columns"]`` maps each channel to the column read
+(``meta["header"]``: all the columns). Only the time and the dyno speed are required:
 
 =================================  =========================================================
 column                             Trip field
@@ -46,6 +49,9 @@ phase and cannot be chosen). Selected phases are kept in the file's order; where
 not adjacent, each following block starts one sample period (the median time step) after
 the end of the block before, so the trip's time is continuous and strictly increasing.
 ``meta["phase_spans_s"]`` gives each phase's first and last row in the file's time.
+``meta["climate_off_s"]`` lists the soaks of a whole test (pauses of at least
+:data:`SOAK_MIN_S` between phases), in the trip's time: a simulation holds the
+climate control off there (:attr:`evsim.Cycle.climate_off`).
 """
 
 from __future__ import annotations
@@ -61,6 +67,7 @@ from ..plausible import MAX_BATTERY_CURRENT_A
 from ..units import MPH_TO_MPS
 from ._common import (
     SPEED_NOISE_MPS,
+    Wanted,
     check_speed,
     check_time,
     decode_text,
@@ -80,16 +87,17 @@ ATTRIBUTION = (
     "under the funding and guidance of the U.S. Department of Energy."
 )
 
-#: Normalised header names of the channels used.
-COLUMNS: dict[str, tuple[str, ...]] = {
-    "time": ("time[sec]", "time[s]"),
-    "speed": ("dynospeed[mph]", "dynospd[mph]"),
-    "phase": ("phase#", "phase"),
-    "current": ("hvbatterycurrent[a]",),
-    "voltage": ("hvbatteryvoltage[v]",),
-    "soc": ("hvbatterysoc[%]",),
-    "ambient": ("testcelltemp[c]", "testcelltemperature[c]"),
-    "battery_temp": ("hvbatterytemp[c]", "hvbatterytemperature[c]"),
+#: The channels used: the reader's key -> the channel and its column names as D3 writes
+#: them (matched tolerantly, :func:`evsim.io._common.locate_columns`).
+COLUMNS: dict[str, Wanted] = {
+    "time": Wanted("time_s", ("Time[sec]", "Time[s]"), required=True),
+    "speed": Wanted("speed_mps", ("Dyno_Speed[mph]", "Dyno_Spd[mph]"), required=True),
+    "phase": Wanted("phase", ("Phase_#", "Phase")),
+    "current": Wanted("battery_current_a", ("HV_Battery_Current[A]",)),
+    "voltage": Wanted("battery_voltage_v", ("HV_Battery_Voltage[V]",)),
+    "soc": Wanted("soc", ("HV_Battery_SOC[%]",)),
+    "ambient": Wanted("ambient_c", ("Test_Cell_Temp[C]", "Test_Cell_Temperature[C]")),
+    "battery_temp": Wanted("battery_temp_c", ("HV_Battery_Temp[C]", "HV_Battery_Temperature[C]")),
 }
 
 
@@ -136,6 +144,30 @@ def read_anl_d3(path: str | Path, phases: int | Iterable[int] | None = None) -> 
     return parse_anl_d3(read_bytes(path), str(path), phases=phases)
 
 
+#: Shortest pause between two test phases read as a soak with the climate control off [s].
+SOAK_MIN_S = 300.0
+
+
+def _soaks(t: np.ndarray, phase: np.ndarray, t_file: np.ndarray) -> list[tuple[float, float]]:
+    """The soaks of a whole test: each run of phase-0 rows between two phases that lasts
+    at least :data:`SOAK_MIN_S`, as (start, end) in the trip's time. Argonne's climate
+    tests pause 10 minutes between phases with the climate control off: the car draws
+    its base load alone then (61505026: about 170 W at 35 degC; 61505044: 252 W at
+    -17 degC), its cabin drifting toward the test cell's temperature."""
+    out: list[tuple[float, float]] = []
+    in_test = np.flatnonzero(phase > 0)
+    if in_test.size == 0:
+        return out
+    first, last = in_test[0], in_test[-1]
+    zero = np.zeros(phase.size, dtype=bool)
+    zero[first:last] = phase[first:last] == 0
+    edges = np.diff(np.concatenate([[0], zero.astype(np.int8), [0]]))
+    for a, b in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1, strict=True):
+        if t_file[b] - t_file[a] >= SOAK_MIN_S:
+            out.append((float(t[a]), float(t[b])))
+    return out
+
+
 def assign_phases(phase: np.ndarray) -> np.ndarray:
     """Whole phase number of each row from the (edge-interpolated) ``Phase_#`` column."""
     whole = np.abs(phase - np.rint(phase)) < 1e-6
@@ -178,12 +210,11 @@ def _phase_list(phases: int | Iterable[int], src: str, field: str) -> list[int]:
 def parse_anl_d3(raw: bytes, src: str, *, phases: int | Iterable[int] | None = None) -> Trip:
     """:func:`read_anl_d3` on the file's (gunzipped) bytes; ``src`` is its path."""
     table = read_table(decode_text(raw, src), src, "\t")
-    pos = locate_columns(table, COLUMNS, {"time": "Time[sec]", "speed": "Dyno_Speed[mph]"})
-    meta: dict[str, Any] = {
-        "columns": [h.strip() for h in table.header],
-        "attribution": ATTRIBUTION,
-        "dropped_duplicate_rows": drop_duplicate_rows(table),
-    }
+    meta: dict[str, Any] = {"header": [h.strip() for h in table.header]}
+    found = locate_columns(table, COLUMNS, meta)
+    pos = {key: None if f is None else f.pos for key, f in found.items()}
+    meta["attribution"] = ATTRIBUTION
+    meta["dropped_duplicate_rows"] = drop_duplicate_rows(table)
     t_name = table.name(pos["time"])
     t_all = required_column(table, pos["time"])
     check_time(t_all, src, t_name, table.lines, allow_negative=True)  # the log starts at -10 s
@@ -258,6 +289,9 @@ def parse_anl_d3(raw: bytes, src: str, *, phases: int | Iterable[int] | None = N
         offset = t[end - 1] + dt_nominal
         start = end
     meta["joined_blocks"] = int(breaks.size + 1)
+    meta["climate_off_s"] = (
+        _soaks(t, assigned[rows], t_file) if assigned is not None and phases is None else []
+    )
     table.keep(mask)
 
     v, n_zero = check_speed(

@@ -1,8 +1,13 @@
 """Reader for a measured trip in a plain CSV of evsim's own column names.
 
 One header line, comma-separated (semicolons when the header has no comma), optionally
-gzipped. Column names are matched after stripping spaces, case-insensitively; columns
-not listed here are ignored.
+gzipped. Column names are matched tolerantly (:func:`evsim.io._common.locate_columns`):
+a name as listed here reads as it is; one in another case or spacing, with its unit
+written in brackets or spelled otherwise (``Speed [km/h]``, ``speed_kph`` for
+``speed_kmh``; ``ambient [degC]`` for ``ambient_c``), or in a unit that converts
+(``ambient_f``, ``aux_power_kw``, ``elevation_ft``) is taken with a
+:class:`~evsim.io.MeasuredDataWarning` naming the column. ``meta["columns"]`` maps each
+channel to the column read; columns not matched are ignored (``meta["ignored_columns"]``).
 
 ===================  ========  ==========================================================
 column               unit      meaning
@@ -40,11 +45,14 @@ from ..errors import EvsimInputError
 from ..plausible import MAX_AUX_POWER_W, MAX_BATTERY_CURRENT_A, MAX_BATTERY_POWER_W
 from ..schedule import SPEED_COLUMNS
 from ._common import (
+    Wanted,
     check_range,
     check_speed,
     check_time,
+    column_key,
     decode_text,
     first_line,
+    locate_columns,
     read_bytes,
     read_table,
     required_column,
@@ -63,6 +71,14 @@ RANGES: dict[str, tuple[float, float]] = {
     "battery_current_a": (-MAX_BATTERY_CURRENT_A, MAX_BATTERY_CURRENT_A),
     "soc": (0.0, 1.0),
     "battery_temp_c": (-60.0, 100.0),
+}
+
+#: The channels read: the column name -> its channel (the speed in one of the units
+#: of :data:`evsim.schedule.SPEED_COLUMNS`).
+COLUMNS: dict[str, Wanted] = {
+    "time_s": Wanted("time_s", ("time_s",), required=True),
+    "speed": Wanted("speed_mps", tuple(SPEED_COLUMNS)),
+    **{name: Wanted(name, (name,)) for name in RANGES},
 }
 
 
@@ -95,48 +111,53 @@ def parse_generic_csv(raw: bytes, src: str) -> Trip:
     head = first_line(text)
     sep = ";" if ("," not in head and ";" in head) else ","
     table = read_table(text, src, sep)
-    cols: dict[str, int] = {}
-    for i, h in enumerate(table.header):
-        cols.setdefault(h.strip().lower(), i)
-    found = ", ".join(h.strip() for h in table.header)
-    if "time_s" not in cols:
-        raise EvsimInputError(f"missing column (found: {found})", source=src, field="time_s")
-    speed_cols = [c for c in SPEED_COLUMNS if c in cols]
-    if not speed_cols:
+    found_names = ", ".join(h.strip() for h in table.header)
+    speed_keys = {column_key(c) for c in SPEED_COLUMNS}
+    units: dict[tuple[str, str | None], str] = {}  # two units are two speed columns
+    for h in table.header:
+        if column_key(h) in speed_keys:
+            units.setdefault(column_key(h), h.strip())
+    if len(units) > 1:
+        names = list(units.values())
         raise EvsimInputError(
-            f"missing speed column: need one of {', '.join(SPEED_COLUMNS)} (found: {found})",
+            f"several speed columns ({', '.join(names)}): keep one", source=src, field=names[1]
+        )
+    meta: dict[str, Any] = {"header": [h.strip() for h in table.header]}
+    found = locate_columns(table, COLUMNS, meta)
+    speed = found["speed"]
+    if speed is None:
+        raise EvsimInputError(
+            f"missing speed column: need one of {', '.join(SPEED_COLUMNS)} (found: {found_names})",
             source=src,
             field="speed",
         )
-    if len(speed_cols) > 1:
-        raise EvsimInputError(
-            f"several speed columns ({', '.join(speed_cols)}): keep one",
-            source=src,
-            field=speed_cols[1],
-        )
-    meta: dict[str, Any] = {"columns": [h.strip() for h in table.header]}
+    time = found["time_s"]
+    assert time is not None  # required
     lines = table.lines
-    t = required_column(table, cols["time_s"])
-    check_time(t, src, table.name(cols["time_s"]), lines)
+    t = required_column(table, time.pos)
+    check_time(t, src, table.name(time.pos), lines)
     meta["time_offset_s"] = float(t[0])
     t = t - t[0]
-    sc = speed_cols[0]
     v, _ = check_speed(
-        required_column(table, cols[sc]), src, table.name(cols[sc]), lines, SPEED_COLUMNS[sc]
+        required_column(table, speed.pos),
+        src,
+        table.name(speed.pos),
+        lines,
+        SPEED_COLUMNS[speed.spelling],
     )
-    meta["speed_column"] = sc
+    meta["speed_column"] = speed.spelling
 
     vals: dict[str, np.ndarray | None] = {}
     for name, (lo, hi) in RANGES.items():
-        if name not in cols:
+        f = found[name]
+        if f is None:
             vals[name] = None
             continue
-        x = required_column(table, cols[name])
-        check_range(x, lo, hi, src, table.name(cols[name]), lines, "value")
+        x = required_column(table, f.pos)
+        check_range(x, lo, hi, src, table.name(f.pos), lines, "value")
         vals[name] = x
-    meta["ignored_columns"] = [
-        h.strip() for h in table.header if h.strip().lower() not in ("time_s", sc, *RANGES)
-    ]
+    taken = {table.name(f.pos) for f in found.values() if f is not None}
+    meta["ignored_columns"] = [h.strip() for h in table.header if h.strip() not in taken]
 
     power = vals["battery_power_w"]
     if power is not None:

@@ -102,8 +102,9 @@ class Trip:
     battery_temp_c : numpy.ndarray or None
         Battery temperature [degC].
     meta : dict
-        Free-form details: columns found, phases selected, sign conventions, warnings,
-        data from a trip overview, ...
+        Free-form details: the columns read (``meta["columns"]``: channel -> the column
+        taken, as written; ``meta["header"]``: all the file's columns), phases selected,
+        sign conventions, warnings, data from a trip overview, ...
     """
 
     name: str
@@ -236,7 +237,9 @@ class Trip:
             extra HV load as ``aux_power_w`` and the ambient temperature, named and
             sourced like the trip; ``dynamometer`` is set for ANL D3 tests; and the
             intervals where the measured battery power shows the vehicle parked and
-            switched off (:func:`parked_mask`). The arrays are copies.
+            switched off (:func:`parked_mask`), the soaks with the climate control
+            off (``meta["climate_off_s"]``), and the tyres and road surface the
+            metadata gives (``meta["tyres"]``, ``meta["road"]``). The arrays are copies.
         """
 
         def _copy(x: np.ndarray | None) -> np.ndarray | None:
@@ -259,4 +262,18 @@ class Trip:
             aux_is_climate=bool(self.meta.get("aux_is_climate", False)),
             battery_temp_c=_copy(self.battery_temp_c),
             parked=parked_mask(self.time_s, self.speed_mps, self.battery_power_w),
+            climate_off=self._climate_off(),
+            tyres=self.meta.get("tyres"),
+            road=self.meta.get("road"),
         )
+
+    def _climate_off(self) -> np.ndarray | None:
+        """1 within the intervals ``meta["climate_off_s"]`` (a dynamometer test's soaks),
+        else 0; None without any."""
+        spans = self.meta.get("climate_off_s") or []
+        if not spans:
+            return None
+        mask = np.zeros(self.time_s.size)
+        for a, b in spans:
+            mask[(self.time_s >= a) & (self.time_s <= b)] = 1.0
+        return mask

@@ -4,10 +4,15 @@ Steinstraeter, Heinrich & Lienkamp, TU Munich FTM, IEEE DataPort 2020: real driv
 a BMW i3 (60 Ah) around Munich, logged at 10 Hz. One semicolon-separated file per trip
 (latin-1 or UTF-8, CRLF or LF), a header line, 22 to 48 columns depending on the trip.
 
-Columns are matched by normalised name (case, spaces, underscores and the degree sign
-ignored; the ``%)`` typo read as ``%]``; the first of duplicated headers counts), so the
-header variants of the dataset all read. Only ``Time [s]`` and ``Velocity [km/h]`` are
-required; everything else is taken when present:
+Columns are matched tolerantly (:func:`evsim.io._common.locate_columns`): a header that
+is the name below reads as it is; one that differs in case, spaces, underscores, bracket
+style, stray or unbalanced brackets (the dataset's own ``max. SoC [%)``) or the spelling
+of its unit (``km/h``, ``kmh``, ``kph``; ``°C``, ``degC``, ``C``, a garbled degree sign)
+is taken, and so is one in another unit that converts (``Velocity [mph]``), each with a
+:class:`~evsim.io.MeasuredDataWarning` naming the column taken. Of duplicated headers the
+first counts; two different columns for one channel are an error. ``meta["columns"]``
+maps each channel to the column read (``meta["header"]``: all the columns). Only
+``Time [s]`` and ``Velocity [km/h]`` are required; everything else is taken when present:
 
 ========================================  ================================================
 column                                    Trip field
@@ -59,26 +64,28 @@ warning; the data are left as published.
 Overview: when ``Overview.csv`` (or ``Overview.csv.gz``) sits in the same folder, its row
 for the trip goes into ``meta["overview"]``, with ``meta["cabin_set_point_c"]`` ("Target
 Cabin Temperature"), ``meta["ambient_start_c"]``, ``meta["note"]`` and
-``meta["extra_payload_kg"]`` (a mass the note states, see :func:`payload_from_note`). It is
-optional; a problem reading it is recorded in ``meta["overview_error"]`` only.
+``meta["extra_payload_kg"]`` (a mass the note states, see :func:`payload_from_note`), the
+weather and date, and from them the road surface and the tyres (``meta["road"]``,
+``meta["tyres"]``, :mod:`evsim.io.weather`). It is optional; a problem reading it is
+recorded in ``meta["overview_error"]`` only.
 """
 
 from __future__ import annotations
 
 import io
 import re
-import warnings
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pandas as pd
 
-from ..errors import EvsimInputError, MeasuredDataWarning
+from ..errors import EvsimInputError
 from ..units import KMH_TO_MPS
 from ._common import (
     SPEED_NOISE_MPS,
     Table,
+    Wanted,
     check_speed,
     check_time,
     decode_text,
@@ -92,23 +99,26 @@ from ._common import (
     read_table,
     required_column,
     trip_name,
+    warn,
 )
 from .trip import Trip
+from .weather import parse_trip_date, surface_from_weather, tyres_from_date
 
-#: Normalised header names of the channels used (see :func:`evsim.io._common.norm_name`).
-COLUMNS: dict[str, tuple[str, ...]] = {
-    "time": ("time[s]",),
-    "speed": ("velocity[km/h]",),
-    "elevation": ("elevation[m]",),
-    "voltage": ("batteryvoltage[v]",),
-    "current": ("batterycurrent[a]",),
-    "soc": ("soc[%]",),
-    "heating_can": ("heatingpowercan[kw]",),
-    "heating_lin": ("heatingpowerlin[w]",),
-    "heating_requested": ("requestedheatingpower[w]",),
-    "aircon": ("airconpower[kw]",),
-    "ambient": ("ambienttemperature[c]", "ambienttemperaturesensor[c]"),
-    "battery_temp": ("batterytemperature[c]",),
+#: The channels used: the reader's key -> the channel and its column names as the dataset
+#: writes them (matched tolerantly, :func:`evsim.io._common.locate_columns`).
+COLUMNS: dict[str, Wanted] = {
+    "time": Wanted("time_s", ("Time [s]",), required=True),
+    "speed": Wanted("speed_mps", ("Velocity [km/h]",), required=True),
+    "elevation": Wanted("elevation_m", ("Elevation [m]",)),
+    "voltage": Wanted("battery_voltage_v", ("Battery Voltage [V]",)),
+    "current": Wanted("battery_current_a", ("Battery Current [A]",)),
+    "soc": Wanted("soc", ("SoC [%]",)),
+    "heating_can": Wanted("heating_power_can", ("Heating Power CAN [kW]",)),
+    "heating_lin": Wanted("heating_power_lin", ("Heating Power LIN [W]",)),
+    "heating_requested": Wanted("heating_power_requested", ("Requested Heating Power [W]",)),
+    "aircon": Wanted("aircon_power", ("AirCon Power [kW]",)),
+    "ambient": Wanted("ambient_c", ("Ambient Temperature [°C]", "Ambient Temperature Sensor [°C]")),
+    "battery_temp": Wanted("battery_temp_c", ("Battery Temperature [°C]",)),
 }
 
 #: heating= choices: channel key and factor to W.
@@ -169,11 +179,6 @@ def read_tum(path: str | Path, *, heating: str = "auto") -> Trip:
     return parse_tum(read_bytes(path), str(path), heating=heating)
 
 
-def _warn(meta: dict[str, Any], message: str) -> None:
-    meta.setdefault("warnings", []).append(message)
-    warnings.warn(message, MeasuredDataWarning, stacklevel=4)
-
-
 def parse_tum(raw: bytes, src: str, *, heating: str = "auto") -> Trip:
     """:func:`read_tum` on the file's (gunzipped) bytes; ``src`` is its path."""
     if heating not in (*HEATING_CHANNELS, "auto", "none"):
@@ -184,11 +189,10 @@ def parse_tum(raw: bytes, src: str, *, heating: str = "auto") -> Trip:
             value=heating,
         )
     table = read_table(decode_text(raw, src), src, ";")
-    pos = locate_columns(table, COLUMNS, {"time": "Time [s]", "speed": "Velocity [km/h]"})
-    meta: dict[str, Any] = {
-        "columns": [h.strip() for h in table.header],
-        "dropped_duplicate_rows": drop_duplicate_rows(table),
-    }
+    meta: dict[str, Any] = {"header": [h.strip() for h in table.header]}
+    found = locate_columns(table, COLUMNS, meta)
+    pos = {key: None if f is None else f.pos for key, f in found.items()}
+    meta["dropped_duplicate_rows"] = drop_duplicate_rows(table)
     t_name, v_name = table.name(pos["time"]), table.name(pos["speed"])
     t = required_column(table, pos["time"])
     check_time(t, src, t_name, table.lines)
@@ -228,7 +232,7 @@ def parse_tum(raw: bytes, src: str, *, heating: str = "auto") -> Trip:
     meta["suspect_intervals_s"] = gaps
     if gaps:
         spans = ", ".join(f"{a:.1f}-{b:.1f} s" for a, b in gaps)
-        _warn(
+        warn(
             meta,
             f"{src}: the recording ramps linearly over {spans}: a gap in the log "
             "filled by interpolation; speed, distance and energy there are not measured",
@@ -321,14 +325,14 @@ def _hvac(
                 if passing:
                     chosen = passing[0]
                     used = table.name(pos[HEATING_CHANNELS[chosen][0]])
-                    _warn(
+                    warn(
                         meta,
                         f"{src}: '{first_name}' fails the standstill energy balance "
                         f"(median battery - HVAC {check['residual_w'][first_name]} W "
                         f"over {still_s:.0f} s): using '{used}' for heating",
                     )
                 else:
-                    _warn(
+                    warn(
                         meta,
                         f"{src}: no heating channel passes the standstill energy "
                         f"balance (median battery - HVAC "
@@ -395,6 +399,13 @@ def _overview(path: Path, name: str, meta: dict[str, Any]) -> None:
     note_col = cols.get("note")
     meta["note"] = row.get(str(note_col).strip()) if note_col is not None else None
     meta["extra_payload_kg"] = payload_from_note(meta["note"])
+    weather_col, date_col = cols.get("weather"), cols.get("date")
+    meta["weather"] = row.get(str(weather_col).strip()) if weather_col is not None else None
+    # the road surface from the weather, the tyres from the date (evsim.io.weather)
+    meta["road"] = surface_from_weather(meta["weather"])
+    date = parse_trip_date(row.get(str(date_col).strip())) if date_col is not None else None
+    meta["date"] = None if date is None else date.isoformat()
+    meta["tyres"] = tyres_from_date(date, "DE")
 
 
 def payload_from_note(note: str | None) -> float | None:

@@ -36,6 +36,35 @@ performance (a PTC heater has COP 1) plus the blower::
 
 A soaked car (cabin and loop at ambient) first draws the heater's full power
 while the loop and the cabin warm up, as cold-start dynamometer tests show.
+
+**Air, speed, sun and humidity** (a vehicle whose ``hvac`` section gives them; without
+them the model is H1-H7 with a constant ``UA`` holding the ventilation). The blower
+moves ``m_air`` [kg/s] at the fan level; a share ``r`` of it is recirculated, the rest
+fresh air that enters at the ambient and leaves at the cabin's temperature::
+
+    Q_vent = (1 - r) m_air c_p (T_cab - T_amb)                               (H8)
+
+The body's conductance grows with the air speed over it: an inside resistance and
+wall in series with an outside film ``h = 5.7 + 3.8 v`` [W/(m2 K)] (McAdams, Heat
+Transmission, 3rd ed., 1954, for a surface in wind), so that for envelope area ``A``::
+
+    UA_env(v) = A / (A / UA_env(0) - 1/h(0) + 1/h(v))                        (H9)
+
+The sun through the glazing adds ``Q_sun = G A_glazing tau`` (H10). The evaporator cools
+the air it takes in (the fresh and recirculated mix) toward ``T_evap`` and condenses
+its water down to saturation there, so that its load, sensible and latent, is at most::
+
+    Q_evap,max = m_air (c_p (T_in - T_evap) + h_fg max(w_in - w_sat(T_evap), 0)) (H11)
+
+with the saturation humidity ratio from the Magnus formula (H12; Alduchov & Eskridge,
+J. Appl. Meteorol. 35 (1996) 601-609). The compressor's COP is a share ``eta`` of the
+Carnot COP between the evaporator and the condenser, ``T_amb + dT_cond``::
+
+    COP = eta (T_evap + 273.15) / (T_amb + dT_cond - T_evap)                (H13)
+
+and it draws the whole evaporator load, latent included, over its COP. The blower's
+power goes as the cube of its flow (the fan laws): ``P_blower = P_blower,ref
+(m_air / m_air,ref)^3`` (H14).
 """
 
 from __future__ import annotations
@@ -162,50 +191,163 @@ def heater_power_w(
     return min(max(want, 0.0), heater_max_w)
 
 
+#: Specific heat of air [J/(kg K)].
+CP_AIR_J_PER_KG_K = 1006.0
+#: Latent heat of water at the evaporator [J/kg].
+H_FG_J_PER_KG = 2.45e6
+#: Sea-level pressure for the humidity ratio [Pa].
+P_ATM_PA = 101_325.0
+
+#: The parameters of :func:`hvac_power_trace_w`, one record (built from a vehicle's
+#: ``hvac`` section by :func:`evsim.simulation.hvac_trace_w`).
+HVAC_PARAMS = np.dtype(
+    [
+        (name, np.float64)
+        for name in (
+            "ua_w_per_k",  # at standstill; with no air flow given, ventilation included
+            "heat_capacity_j_per_k",
+            "occupant_w",
+            "tau_s",
+            "heater_max_w",
+            "heater_cop",
+            "cooler_max_w",
+            "cooler_cop",  # constant COP, when cooler_second_law_efficiency is 0
+            "blower_w",
+            "loop_heat_capacity_j_per_k",
+            "core_ua_w_per_k",
+            "loop_max_c",
+            "loop_tau_s",
+            "air_kg_per_s",  # blower flow (0: ventilation inside ua_w_per_k)
+            "fresh_share",  # 1 - r of eq H8
+            "envelope_area_m2",  # 0: UA independent of speed
+            "evaporator_c",
+            "condenser_approach_k",
+            "cooler_second_law_efficiency",  # 0: the constant cooler_cop
+            "humidity_ratio",  # of the ambient air [kg/kg]
+        )
+    ]
+)
+
+
+@njit(cache=True)
+def ventilation_heat_loss_w(
+    air_kg_per_s: float, fresh_share: float, cabin_c: float, ambient_c: float
+) -> float:
+    """Heat the fresh air carries out of the cabin, eq H8 [W] (negative when the
+    ambient is warmer)."""
+    return fresh_share * air_kg_per_s * CP_AIR_J_PER_KG_K * (cabin_c - ambient_c)
+
+
+@njit(cache=True)
+def outside_film_coefficient_w_per_m2k(speed_mps: float) -> float:
+    """Convective film coefficient of a surface in wind, ``5.7 + 3.8 v`` [W/(m2 K)]
+    (McAdams 1954; part of eq H9)."""
+    return 5.7 + 3.8 * max(speed_mps, 0.0)
+
+
+@njit(cache=True)
+def envelope_ua_w_per_k(ua0_w_per_k: float, area_m2: float, speed_mps: float) -> float:
+    """The body's conductance at a speed, eq H9 [W/K]; ``ua0_w_per_k`` at standstill.
+    An area of 0 keeps it constant."""
+    if area_m2 <= 0.0:
+        return ua0_w_per_k
+    inner = area_m2 / ua0_w_per_k - 1.0 / outside_film_coefficient_w_per_m2k(0.0)
+    return area_m2 / (max(inner, 0.0) + 1.0 / outside_film_coefficient_w_per_m2k(speed_mps))
+
+
+def solar_gain_w(irradiance_w_per_m2: float, glazing_area_m2: float, transmittance: float) -> float:
+    """Sun through the glazing into the cabin, eq H10 [W]."""
+    return irradiance_w_per_m2 * glazing_area_m2 * transmittance
+
+
+@njit(cache=True)
+def saturation_humidity_ratio(temperature_c: float, pressure_pa: float = P_ATM_PA) -> float:
+    """Humidity ratio of saturated air, eq H12 [kg water / kg dry air] (Magnus formula,
+    Alduchov & Eskridge 1996: ``p_sat = 610.94 exp(17.625 T / (T + 243.04))`` Pa)."""
+    p_sat = 610.94 * np.exp(17.625 * temperature_c / (temperature_c + 243.04))
+    return 0.622 * p_sat / (pressure_pa - p_sat)
+
+
+def humidity_ratio(temperature_c: float, relative_humidity: float) -> float:
+    """Humidity ratio of air at a temperature and relative humidity [kg/kg] (eq H12)."""
+    p_sat = 610.94 * np.exp(17.625 * temperature_c / (temperature_c + 243.04))
+    p_w = relative_humidity * p_sat
+    return float(0.622 * p_w / (P_ATM_PA - p_w))
+
+
+@njit(cache=True)
+def evaporator_capacity_w(
+    air_kg_per_s: float, inlet_c: float, evaporator_c: float, inlet_humidity_ratio: float
+) -> float:
+    """Most heat the evaporator can take from its air, sensible and latent, eq H11 [W]."""
+    sensible = CP_AIR_J_PER_KG_K * max(inlet_c - evaporator_c, 0.0)
+    latent = H_FG_J_PER_KG * max(
+        inlet_humidity_ratio - saturation_humidity_ratio(evaporator_c), 0.0
+    )
+    return air_kg_per_s * (sensible + latent)
+
+
+@njit(cache=True)
+def cooling_cop(
+    ambient_c: float, evaporator_c: float, condenser_approach_k: float, second_law_efficiency: float
+) -> float:
+    """The air conditioner's COP, eq H13 [-]: a share of the Carnot COP between the
+    evaporator and the condenser (at least 1)."""
+    lift = max(ambient_c + condenser_approach_k - evaporator_c, 5.0)
+    return max(second_law_efficiency * (evaporator_c + 273.15) / lift, 1.0)
+
+
+@njit(cache=True)
+def blower_power_w(blower_ref_w: float, air_kg_per_s: float, air_ref_kg_per_s: float) -> float:
+    """Blower power at a flow by the fan laws, eq H14 [W]."""
+    if air_ref_kg_per_s <= 0.0:
+        return blower_ref_w
+    return blower_ref_w * (air_kg_per_s / air_ref_kg_per_s) ** 3
+
+
 @njit(cache=True)
 def hvac_power_trace_w(
     ambient_c: np.ndarray,
     on: np.ndarray,
+    speed_mps: np.ndarray,
+    solar_w: np.ndarray,
+    hp: np.ndarray,
     setpoint_c: float,
     cabin_start_c: float,
     dt_s: float,
-    ua_w_per_k: float,
-    heat_capacity_j_per_k: float,
-    solar_w: float,
-    occupant_w: float,
-    tau_s: float,
-    heater_max_w: float,
-    heater_cop: float,
-    cooler_max_w: float,
-    cooler_cop: float,
-    blower_w: float,
-    loop_heat_capacity_j_per_k: float,
-    core_ua_w_per_k: float,
-    loop_max_c: float,
-    loop_tau_s: float,
     power_w: np.ndarray,
     cabin_c: np.ndarray,
 ) -> None:
-    """Electrical HVAC load and cabin temperature over a trip (eq H1-H7).
+    """Electrical HVAC load and cabin temperature over a trip (eq H1-H14).
 
-    The coolant loop starts at the cabin's temperature. Where ``on[k]`` is 0 (the
-    vehicle parked and switched off) the system is off: no heat, no power, the
-    cabin drifting toward ambient. Fills ``power_w[k]`` [W] and ``cabin_c[k]``
+    ``hp`` is one record of :data:`HVAC_PARAMS` (the blower power ``blower_w`` already at
+    the run's fan level, eq H14). The coolant loop starts at the cabin's temperature.
+    Where ``on[k]`` is 0 (the vehicle parked and switched off, or a soak with the
+    climate control off) the system is off: no heat, no power, the cabin drifting
+    toward ambient with the sun on it. Fills ``power_w[k]`` [W] and ``cabin_c[k]``
     [degC] for every step ``k`` of the ambient trace (each of the same length,
     preallocated by the caller).
     """
+    h = hp[0]
     t_cab = cabin_start_c
     t_loop = cabin_start_c
+    m_air = h.air_kg_per_s
     for k in range(ambient_c.shape[0]):
+        amb = ambient_c[k]
+        ua = envelope_ua_w_per_k(h.ua_w_per_k, h.envelope_area_m2, speed_mps[k])
+        # the fresh air's heat at the set point and now, as a conductance (eq H8)
+        ua_vent = h.fresh_share * m_air * CP_AIR_J_PER_KG_K
+        if on[k] < 0.5:
+            ua_vent = 0.0  # the blower off
         req = hvac_heat_request_w(
             setpoint_c,
             t_cab,
-            ambient_c[k],
-            ua_w_per_k,
-            solar_w,
-            occupant_w,
-            heat_capacity_j_per_k,
-            tau_s,
+            amb,
+            ua + ua_vent,
+            solar_w[k],
+            h.occupant_w,
+            h.heat_capacity_j_per_k,
+            h.tau_s,
         )
         q_core = 0.0
         q_heater = 0.0
@@ -214,38 +356,54 @@ def hvac_power_trace_w(
             power_w[k] = 0.0
             cabin_c[k] = t_cab
             t_cab = cabin_temperature_step_c(
-                t_cab,
-                ambient_c[k],
-                0.0,
-                solar_w,
-                occupant_w,
-                ua_w_per_k,
-                heat_capacity_j_per_k,
-                dt_s,
+                t_cab, amb, 0.0, solar_w[k], h.occupant_w, ua, h.heat_capacity_j_per_k, dt_s
             )
+            t_loop += (t_cab - t_loop) * min(dt_s / h.loop_tau_s, 1.0)
             continue
+        el = 0.0
         if req > 0.0:
-            target = loop_target_temperature_c(t_cab, req, core_ua_w_per_k, loop_max_c)
-            q_core = heater_core_heat_w(t_loop, t_cab, core_ua_w_per_k, req)
+            target = loop_target_temperature_c(t_cab, req, h.core_ua_w_per_k, h.loop_max_c)
+            q_core = heater_core_heat_w(t_loop, t_cab, h.core_ua_w_per_k, req)
             q_heater = heater_power_w(
-                q_core, t_loop, target, loop_heat_capacity_j_per_k, loop_tau_s, heater_max_w
+                q_core,
+                t_loop,
+                target,
+                h.loop_heat_capacity_j_per_k,
+                h.loop_tau_s,
+                h.heater_max_w,
             )
+            el = hvac_electric_power_w(q_heater, h.heater_cop, h.cooler_cop, 0.0)
         else:
-            q_ac = hvac_heat_delivered_w(req, 0.0, cooler_max_w)
-        power_w[k] = (
-            hvac_electric_power_w(q_heater, heater_cop, cooler_cop, 0.0)
-            + hvac_electric_power_w(q_ac, heater_cop, cooler_cop, 0.0)
-            + blower_w
-        )
+            q_ac = hvac_heat_delivered_w(req, 0.0, h.cooler_max_w)
+            cop = h.cooler_cop
+            if h.cooler_second_law_efficiency > 0.0:
+                cop = cooling_cop(
+                    amb, h.evaporator_c, h.condenser_approach_k, h.cooler_second_law_efficiency
+                )
+            if m_air > 0.0:
+                # the evaporator's load: the cabin's sensible heat and the fresh air's
+                # water, within what its air flow can give up (eq H11)
+                t_in = h.fresh_share * amb + (1.0 - h.fresh_share) * t_cab
+                w_in = h.fresh_share * h.humidity_ratio + (1.0 - h.fresh_share) * min(
+                    h.humidity_ratio, saturation_humidity_ratio(t_cab)
+                )
+                cap = evaporator_capacity_w(m_air, t_in, h.evaporator_c, w_in)
+                latent = (
+                    m_air
+                    * H_FG_J_PER_KG
+                    * max(w_in - saturation_humidity_ratio(h.evaporator_c), 0.0)
+                )
+                sensible_cap = max(cap - latent, 0.0)
+                q_ac = max(q_ac, -min(sensible_cap, h.cooler_max_w))
+                el = (-q_ac + latent) / cop
+            else:
+                el = -q_ac / cop
+        power_w[k] = el + h.blower_w
         cabin_c[k] = t_cab
-        t_loop += (q_heater - q_core) * dt_s / loop_heat_capacity_j_per_k
+        t_loop += (q_heater - q_core) * dt_s / h.loop_heat_capacity_j_per_k
+        # the cabin: the climate system's heat, the sun, the occupants, the body's
+        # conduction at this speed and, with the blower on, the fresh air (eq H1, H8)
+        net_w = q_core + q_ac - ventilation_heat_loss_w(m_air, h.fresh_share, t_cab, amb)
         t_cab = cabin_temperature_step_c(
-            t_cab,
-            ambient_c[k],
-            q_core + q_ac,
-            solar_w,
-            occupant_w,
-            ua_w_per_k,
-            heat_capacity_j_per_k,
-            dt_s,
+            t_cab, amb, net_w, solar_w[k], h.occupant_w, ua, h.heat_capacity_j_per_k, dt_s
         )

@@ -58,7 +58,13 @@ NEDC_AMBIENT_C = 25.0
 
 def _deplete(vehicle: Vehicle, test: str, cycle: str, ambient_c: float, dt_s: float) -> RangeResult:
     return range_to_depletion(
-        at_test_mass(vehicle, test), cycle, ambient_c=ambient_c, dt_s=dt_s, hvac="off"
+        at_test_mass(vehicle, test),
+        cycle,
+        ambient_c=ambient_c,
+        dt_s=dt_s,
+        hvac="off",
+        # the test cell's temperature holds the pack and drivetrain at it (20-30 degC)
+        thermal="off",
     )
 
 

@@ -8,13 +8,17 @@ Held-out files are simulated with the fitted vehicle and reported beside the
 files it was fitted on. The calibrated vehicle is written as a small file that
 ``extends`` the vehicle it started from and records what was fitted, on which
 files and how well.
+
+Of several files, one that cannot be used (it does not read or simulate, or has no
+positive measured energy to fit to) is left out and reported (:func:`usable_trips`);
+the fit is made on the rest.
 """
 
 from __future__ import annotations
 
 import datetime as _dt
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -27,7 +31,17 @@ from ..protocol import PlotPath, finish_plot, json_ready, open_plot
 from ..simulation import RunOptions
 from ..vehicle.loading import list_presets
 from ..vehicle.schema import Vehicle
-from .validation import Comparison, ValidationResult, compare, summarise
+from .validation import (
+    Comparison,
+    Failure,
+    ValidationResult,
+    compare,
+    each_file,
+    in_order,
+    load_trip,
+    simulate_trip,
+    summarise,
+)
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -169,11 +183,14 @@ class CalibrationResult:
     evaluations: int
     converged: bool
     message: str
+    fit_failures: list[Failure] = field(default_factory=list)
+    holdout_failures: list[Failure] = field(default_factory=list)
 
     @property
     def summary(self) -> dict[str, Any]:
         """The figures of ``evsim calibrate --json`` (the command adds ``output``, the file
-        written), JSON-ready."""
+        written), JSON-ready. A file left out (:func:`usable_trips`) is an entry of its
+        set's ``files`` with ``file``, ``name`` and ``error``; ``failed`` counts them."""
         keys = (
             "file",
             "distance_km",
@@ -182,8 +199,11 @@ class CalibrationResult:
             "error_pct",
         )
 
-        def rows(cs: list[Comparison]) -> list[dict[str, Any]]:
-            return [{k: row[k] for k in keys} for row in (c.row() for c in cs)]
+        def rows(cs: list[Comparison], failed: list[Failure]) -> list[dict[str, Any]]:
+            return [
+                e.row() if isinstance(e, Failure) else {k: e.row()[k] for k in keys}
+                for e in in_order(cs, failed)
+            ]
 
         return json_ready(
             {
@@ -201,12 +221,14 @@ class CalibrationResult:
                 "fit": {
                     "before": summarise(self.fit_before),
                     "after": summarise(self.fit_after),
-                    "files": rows(self.fit_after),
+                    "files": rows(self.fit_after, self.fit_failures),
+                    "failed": len(self.fit_failures),
                 },
                 "holdout": {
                     "before": summarise(self.holdout_before),
                     "after": summarise(self.holdout_after),
-                    "files": rows(self.holdout_after),
+                    "files": rows(self.holdout_after, self.holdout_failures),
+                    "failed": len(self.holdout_failures),
                 },
                 "evaluations": self.evaluations,
                 "converged": self.converged,
@@ -247,16 +269,20 @@ class CalibrationResult:
     def format(self) -> str:
         """The report ``evsim calibrate`` prints: the parameters fitted, and the tables of
         the files before and after the fit."""
+        left_out = len(self.fit_failures) + len(self.holdout_failures)
         lines = [
             f"{self.base.name}: fitted {', '.join(p.name for p in self.params)} on "
             f"{len(self.fit_before)} file(s) ({self.evaluations} evaluations; "
-            f"{self.message})"
+            f"{self.message})" + (f"; {left_out} file(s) left out" if left_out else "")
         ]
         for p, v0, v in zip(self.params, self.initial, self.values, strict=True):
             lines.append(
                 f"  {p.name:<24s}{v0:>12.5g} -> {v:<12.5g} {p.unit:<3s} bounds "
                 f"[{p.bounds[0]:g}, {p.bounds[1]:g}]"
             )
+        for which, failed in (("fit", self.fit_failures), ("held-out", self.holdout_failures)):
+            for f in failed:
+                lines.append(f"left out ({which} file): {f.error}")
         words = {"fit": "fit files", "holdout": "held-out files"}
         for which, before, after in self._sets():
             for when, comps in (("before", before), ("after", after)):
@@ -285,6 +311,66 @@ class CalibrationResult:
         a.legend(loc="best")
         title = f"{self.base.name}: {', '.join(p.name for p in self.params)} fitted"
         return finish_plot(fig, [a], own, title, path, fmt, dpi=100)
+
+
+def check_fit_energy(trip: Trip) -> None:
+    """A file to fit on needs a positive measured battery energy (else an error)."""
+    m = trip.measured_battery_energy_wh
+    if m is None or not m > 0.0:
+        raise EvsimInputError(
+            "the measured battery energy is not positive (charged during the file, or a "
+            "current of the other sign): nothing to fit to (give it as --holdout to see it)",
+            source=trip.source,
+            field="measured_battery_energy_wh",
+            value=None if m is None else round(float(m), 1),
+        )
+
+
+def usable_trips(
+    base: Vehicle,
+    files: Sequence[str | Path],
+    opts: RunOptions | None = None,
+    phases: Sequence[int] | None = None,
+    *,
+    fit: bool = True,
+    keep_going: bool = True,
+) -> tuple[list[Trip], list[Failure]]:
+    """The files that can be used for a calibration, read.
+
+    A file is used when it reads with a measured battery power
+    (:func:`evsim.studies.validation.load_trip`), simulates with ``base``
+    (:func:`evsim.studies.validation.simulate_trip`) and, for a file to ``fit`` on, has a
+    positive measured energy (:func:`check_fit_energy`).
+
+    Parameters
+    ----------
+    base : Vehicle
+        The starting vehicle.
+    files : sequence of str or Path
+        The measured files.
+    opts : RunOptions, optional
+        How the trips are simulated.
+    phases : sequence of int, optional
+        D3 test phases to keep.
+    fit : bool, default True
+        Files to fit on (else held-out files, only reported).
+    keep_going : bool, default True
+        A file that cannot be used is a :class:`~evsim.studies.validation.Failure` and
+        the others are read; False: its error propagates.
+
+    Returns
+    -------
+    (list of Trip, list of Failure)
+    """
+
+    def one(file: str | Path) -> Trip:
+        trip = load_trip(file, phases)
+        if fit:
+            check_fit_energy(trip)
+        simulate_trip(base, trip, opts)
+        return trip
+
+    return each_file(files, one, keep_going=keep_going)
 
 
 def calibrate(
@@ -322,15 +408,8 @@ def calibrate(
     hi = np.array([p.bounds[1] for p in params])
     x0 = np.clip(x0, lo, hi)
     measured = np.array([t.measured_battery_energy_wh for t in fit], dtype=np.float64)
-    for t, m in zip(fit, measured, strict=True):
-        if not m > 0.0:
-            raise EvsimInputError(
-                "the measured battery energy is not positive (charged during the file, or a "
-                "current of the other sign): nothing to fit to (give it as --holdout to see it)",
-                source=t.source,
-                field="measured_battery_energy_wh",
-                value=round(float(m), 1),
-            )
+    for t in fit:
+        check_fit_energy(t)
     scale = np.maximum(np.abs(measured), 1.0)
     n_eval = 0
 

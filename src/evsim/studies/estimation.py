@@ -28,8 +28,10 @@ Estimators
     blower and any climate model) at its mean over the last :data:`AUX_HOLD_S`
     (300 s, long enough to smooth the on/off cycling of a heater or compressor,
     short enough to follow a change of cabin demand), and the air density, the
-    rolling-resistance factor and the cell-resistance factor (from the ambient and
-    the battery temperature) at their values at ``t``.
+    rolling-resistance factor, the cell-resistance factor and the ambient (for the
+    heat balances) at their values at ``t``. A vehicle with heat balances starts the
+    rest of the route from the pack's measured temperature at ``t`` (else the
+    full-trip run's) and the drivetrain's from the full-trip run.
 ``corrected``
     The ``model`` estimate times a correction factor learned from the error so far,
 
@@ -75,7 +77,7 @@ from ..simulation import RunOptions
 from ..units import WH_PER_J
 from ..vehicle.schema import Vehicle
 from .threads import check, run_shares
-from .validation import prepare_trip
+from .validation import Failure, in_order, prepare_trip
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -106,7 +108,7 @@ ESTIMATORS = ("history", "model", "corrected")
 DEFAULT_WORKERS = 2
 
 #: Inputs held at their value at the moment over the rest of the route.
-_HELD_AT_T = ("air_density_kgpm3", "rolling_factor", "resistance_factor")
+_HELD_AT_T = ("air_density_kgpm3", "rolling_factor", "resistance_factor", "ambient_c")
 
 
 # ------------------------------------------------------------------------ building blocks
@@ -269,6 +271,7 @@ def model_remaining_wh(
     soc: np.ndarray,
     aux_w: np.ndarray,
     workers: int = DEFAULT_WORKERS,
+    temps_c: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> np.ndarray:
     """Battery energy for the rest of the route from each moment, by the model [Wh].
 
@@ -284,6 +287,9 @@ def model_remaining_wh(
         Extra HV load held over the rest of the route from each moment [W].
     workers : int
         Threads running moments side by side, each with its own arrays.
+    temps_c : (numpy.ndarray, numpy.ndarray), optional
+        The pack's and the drivetrain's temperatures to start from at each moment
+        [degC], for a vehicle with heat balances (default: the trip's start values).
 
     Returns
     -------
@@ -307,7 +313,20 @@ def model_remaining_wh(
             rows["aux_extra_w"] = aux_w[i]
             for name in _HELD_AT_T:
                 rows[name] = prep.inputs[k][name]
-            prep.run(out, totals, inputs=rows, soc_start=float(np.clip(soc[i], 0.0, 1.0)))
+            cond = None
+            if temps_c is not None:
+                cond = {
+                    **prep.conditions,
+                    "pack_start_c": float(temps_c[0][i]),
+                    "drivetrain_start_c": float(temps_c[1][i]),
+                }
+            prep.run(
+                out,
+                totals,
+                inputs=rows,
+                soc_start=float(np.clip(soc[i], 0.0, 1.0)),
+                conditions=cond,
+            )
             result[i] = totals_energy_wh(totals[0])
 
     # Interleaved shares: the early moments (long runs) spread over all threads.
@@ -549,16 +568,25 @@ class OnlineEstimate:
 # -------------------------------------------------------------------------------- replay
 
 
-def _full_run(prep: Prepared, steps: np.ndarray) -> tuple[np.ndarray, float, np.ndarray]:
+def _full_run(
+    prep: Prepared, steps: np.ndarray
+) -> tuple[np.ndarray, float, np.ndarray, np.ndarray, np.ndarray]:
     """One simulation of the whole trip: its battery energy up to each moment [Wh], its
-    whole-route consumption [Wh/km] and its SoC at each moment [-]."""
+    whole-route consumption [Wh/km], and its SoC [-], pack and drivetrain temperatures
+    [degC] at each moment."""
     out, totals = loop.allocate(prep.inputs.shape[0])
     used, _ = prep.run(out, totals)
     at = np.minimum(steps, used - 1)
     so_far_wh = np.concatenate([[0.0], np.cumsum(out["battery_power_w"][: used - 1])])[at]
     km = totals[0]["distance_m"] / 1000.0
     rate = totals_energy_wh(totals[0]) / km if km > 0.0 else 0.0
-    return so_far_wh * prep.dt_s * WH_PER_J, rate, out["soc"][at].copy()
+    return (
+        so_far_wh * prep.dt_s * WH_PER_J,
+        rate,
+        out["soc"][at].copy(),
+        out["pack_temp_c"][at].copy(),
+        out["drivetrain_temp_c"][at].copy(),
+    )
 
 
 def _choices(
@@ -573,7 +601,9 @@ def _choices(
         "history_nominal_wh_per_km": float(nominal_wh_per_km),
         "aux_hold": "mean over the last aux_hold_s",
         "aux_hold_s": AUX_HOLD_S,
-        "held_at_t": ["air_density_kgpm3", "rolling_factor", "resistance_factor"],
+        "held_at_t": list(_HELD_AT_T),
+        "temperatures_at_t": "the pack's measured (else the full-trip run's) and the "
+        "drivetrain's from the full-trip run",
         "soc_start": "measured" if soc_measured else "model (full-trip run)",
         "prior_km": PRIOR_KM,
         "prior_wh": float(prior_wh),
@@ -654,13 +684,15 @@ def replay(
             value=trip.duration_s,
         )
 
-    model_so_far_wh, rate_wh_per_km, model_soc = _full_run(prep, steps)
+    model_so_far_wh, rate_wh_per_km, model_soc, pack_c, drive_c = _full_run(prep, steps)
     history_wh = history_estimate_wh(
         route_km, route_wh, driven_km, used_wh, total_km - driven_km, rate_wh_per_km
     )
     soc = model_soc if trip.soc is None else np.interp(t, trip.time_s, trip.soc)
     aux_w = trailing_mean(prep.inputs["aux_extra_w"], steps, max(1, round(AUX_HOLD_S / prep.dt_s)))
-    model_wh = model_remaining_wh(prep, steps, soc, aux_w, workers)
+    if trip.battery_temp_c is not None:  # the measured pack temperature at the moment
+        pack_c = np.interp(t, trip.time_s, trip.battery_temp_c)
+    model_wh = model_remaining_wh(prep, steps, soc, aux_w, workers, (pack_c, drive_c))
     prior_wh = max(PRIOR_KM * rate_wh_per_km, 0.0)
     k = correction_factor(used_wh, model_so_far_wh, prior_wh)
     return OnlineEstimate(
@@ -680,3 +712,157 @@ def replay(
         k,
         _choices(prep.dt_s, rate_wh_per_km, prior_wh, trip.soc is not None),
     )
+
+
+# --------------------------------------------------------------------------- several files
+
+
+@dataclass
+class EstimateBatch:
+    """Replays of several measured trips (``evsim estimate`` on several files), following
+    the result protocol of :mod:`evsim.protocol`.
+
+    Attributes
+    ----------
+    vehicle : str
+        The vehicle simulated.
+    estimates : list of OnlineEstimate
+        One per file replayed, in the order given.
+    failures : list of Failure
+        The files that could not be read, simulated or scored, with their one-line
+        error (:func:`evsim.studies.validation.each_file`).
+    """
+
+    vehicle: str
+    estimates: list[OnlineEstimate]
+    failures: list[Failure] = field(default_factory=list)
+
+    def _headlines(self) -> dict[str, np.ndarray]:
+        """Each estimator's mean |error| from 10 % of the trip, per file [%]."""
+        heads = [e.headline_mae() for e in self.estimates]
+        return {n: np.array([h[n] for h in heads], dtype=np.float64) for n in ESTIMATORS}
+
+    def _lowest(self) -> dict[str, int]:
+        """Files on which each estimator has the lowest mean |error| from 10 %."""
+        heads = self._headlines()
+        table = np.array([heads[n] for n in ESTIMATORS])  # estimator x file
+        counts = dict.fromkeys(ESTIMATORS, 0)
+        for col in table.T:
+            if np.isfinite(col).any():
+                counts[ESTIMATORS[int(np.nanargmin(col))]] += 1
+        return counts
+
+    @property
+    def summary(self) -> dict[str, Any]:
+        """The figures of ``evsim estimate --json`` on several files: ``vehicle``, ``files``
+        (for each file ``name`` and the figures of :attr:`OnlineEstimate.summary`, or for a
+        file that failed ``file``, ``name`` and ``error``, in the order given) and
+        ``summary``: ``n`` files replayed, ``failed``, each estimator's mean over the files
+        of the mean |error| from 10 % (``mean_mae_pct_from_10pct``) and the count of files
+        on which it is the lowest (``lowest_mae_from_10pct``), JSON-ready."""
+        heads = self._headlines()
+        rows = [
+            e.row() if isinstance(e, Failure) else {"name": e.trip_name, **e.summary}
+            for e in in_order(self.estimates, self.failures)
+        ]
+        return json_ready(
+            {
+                "vehicle": self.vehicle,
+                "files": rows,
+                "summary": {
+                    "n": len(self.estimates),
+                    "failed": len(self.failures),
+                    "mean_mae_pct_from_10pct": {
+                        n: float(np.nanmean(h)) if np.isfinite(h).any() else math.nan
+                        for n, h in heads.items()
+                    },
+                    "lowest_mae_from_10pct": self._lowest(),
+                },
+            }
+        )
+
+    def to_pandas(self) -> pd.DataFrame:
+        """One row per file replayed: ``file``, ``name``, ``distance_km``,
+        ``measured_battery_energy_wh``, ``moments_scored`` and each estimator's mean
+        |error| from 10 % (``history_mae_pct``, ``model_mae_pct``,
+        ``corrected_mae_pct``)."""
+        import pandas as pd
+
+        rows = []
+        for e in self.estimates:
+            head = e.headline_mae()
+            rows.append(
+                {
+                    "file": e.source,
+                    "name": e.trip_name,
+                    "distance_km": e.distance_km,
+                    "measured_battery_energy_wh": e.measured_battery_energy_wh,
+                    "moments_scored": int(np.sum(e.scored)),
+                    **{f"{n}_mae_pct": head[n] for n in ESTIMATORS},
+                }
+            )
+        columns = [
+            "file",
+            "name",
+            "distance_km",
+            "measured_battery_energy_wh",
+            "moments_scored",
+            *(f"{n}_mae_pct" for n in ESTIMATORS),
+        ]
+        return pd.DataFrame(rows, columns=columns)
+
+    def format(self) -> str:
+        """The table ``evsim estimate`` prints for several files: per file the mean
+        |error| from 10 % of each estimator (a file that failed: its error), then the
+        means over the files."""
+        lines = [
+            f"{self.vehicle}: remaining energy estimated online, mean |error| [%] "
+            "from 10 % to 90 % of the distance",
+            f"{'file':<28s}{'km':>8s}{'moments':>9s}" + "".join(f"{n:>11s}" for n in ESTIMATORS),
+        ]
+
+        def cell(x: float) -> str:
+            return f"{x:>11.2f}" if math.isfinite(x) else f"{'-':>11s}"
+
+        for e in in_order(self.estimates, self.failures):
+            if isinstance(e, Failure):
+                lines.append(e.line())
+                continue
+            head = e.headline_mae()
+            lines.append(
+                f"{e.trip_name[:27]:<28s}{e.distance_km:>8.2f}{int(np.sum(e.in_headline)):>9d}"
+                + "".join(cell(head[n]) for n in ESTIMATORS)
+            )
+        failed = f"; {len(self.failures)} failed, left out" if self.failures else ""
+        if self.estimates:
+            means = self.summary["summary"]["mean_mae_pct_from_10pct"]
+            lowest = self._lowest()
+            lines.append(
+                f"{len(self.estimates)} file(s): mean "
+                + ", ".join(
+                    f"{n} {means[n]:.2f}" if means[n] is not None else f"{n} -" for n in ESTIMATORS
+                )
+                + " %; lowest on "
+                + ", ".join(f"{n} {lowest[n]}" for n in ESTIMATORS)
+                + failed
+            )
+        else:
+            lines.append(f"no file replayed ({len(self.failures)} failed)")
+        return "\n".join(lines)
+
+    def plot(
+        self, ax: Any = None, *, path: PlotPath | None = None, fmt: str | None = None
+    ) -> Figure:
+        """Each estimator's mean |error| from 10 % per file, as bars. ``ax``, ``path`` and
+        ``fmt`` as for :meth:`evsim.protocol.ResultProtocol.plot`; returns the figure."""
+        n = len(self.estimates)
+        fig, (a,), own, path = open_plot(ax, path, figsize=(max(6.0, 1.2 * n + 3.0), 4.5))
+        x = np.arange(n)
+        width = 0.8 / len(ESTIMATORS)
+        for i, (name, h) in enumerate(self._headlines().items()):
+            a.bar(x + (i - 1) * width, np.nan_to_num(h), width, label=name)
+        a.set_xticks(x, [e.trip_name for e in self.estimates], rotation=30, ha="right")
+        a.set_ylabel("mean |error| from 10 % [%]")
+        a.legend(loc="upper left")
+        title = f"{self.vehicle}: remaining energy estimated online"
+        return finish_plot(fig, [a], own, title, path, fmt, dpi=100)

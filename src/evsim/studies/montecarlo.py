@@ -323,8 +323,16 @@ class Scenario:
         aux = max(self.aux_power_w + x["aux_power_w"], 0.0)
         cv = self.base.compiled
         rolling = self.base.options.rolling_scale * x["rolling_scale"]
-        _, inputs, _, _ = build_inputs(
-            self.vehicle, cv, c2, self.dt_s, aux, amb, self.cabin_setpoint_c, rolling
+        _, inputs, _, conditions = build_inputs(
+            self.vehicle,
+            cv,
+            c2,
+            self.dt_s,
+            aux,
+            amb,
+            self.cabin_setpoint_c,
+            rolling,
+            options=self.base.options,
         )
         # the payload is a vehicle variant like any other: a validated override
         heavier = self.vehicle.with_overrides(
@@ -336,6 +344,7 @@ class Scenario:
             inputs=inputs,
             params=heavier.compile().params,
             stop=depletion_stop(self.soc_min),
+            conditions=conditions,
         )
         t = totals[0]
         energy_wh = totals_energy_wh(t)

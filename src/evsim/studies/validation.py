@@ -12,19 +12,25 @@ uses more energy than the car did.
 
 One file's outcome is a :class:`Comparison`, a batch of files (``evsim validate``) a
 :class:`ValidationResult`; both follow the result protocol of :mod:`evsim.protocol`.
+
+A batch keeps going past a file it cannot use: :func:`compare_files` turns the
+:class:`~evsim.errors.EvsimInputError` of a file that does not read or simulate into a
+:class:`Failure` (its one-line message), which the result lists in place of the figures
+and leaves out of the summary; any other exception propagates.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import numpy as np
 
 from ..errors import EvsimInputError
 from ..io import Trip, read_trip
+from ..io._common import trip_name
 from ..protocol import PlotPath, finish_plot, json_ready, open_plot
 from ..results import Result
 from ..simulation import Prepared, RunOptions, execute, prepare
@@ -35,6 +41,8 @@ if TYPE_CHECKING:
     import pandas as pd
     from matplotlib.figure import Figure
 
+
+_T = TypeVar("_T")
 
 #: Smallest measured net battery energy compared in % [Wh]: below it (a file that barely
 #: moves, a logger's rounding noise) a relative error means nothing.
@@ -212,20 +220,93 @@ class Comparison:
         return finish_plot(fig, axes, own, title, path, fmt, dpi=100)
 
 
+def load_trip(file: str | Path, phases: Sequence[int] | None = None) -> Trip:
+    """Read a measured file with a measured battery power (else an error)."""
+    trip = read_trip(file, phases=list(phases) if phases else None)
+    if trip.battery_power_w is None:
+        raise EvsimInputError(
+            "no measured battery power to validate against (need "
+            "battery_power_w, or battery_voltage_v and battery_current_a)",
+            source=str(file),
+            field="battery_power_w",
+        )
+    return trip
+
+
 def load_trips(files: Iterable[str | Path], phases: Sequence[int] | None = None) -> list[Trip]:
     """Read measured files, each with a measured battery power (else an error)."""
-    trips = []
-    for f in files:
-        trip = read_trip(f, phases=list(phases) if phases else None)
-        if trip.battery_power_w is None:
-            raise EvsimInputError(
-                "no measured battery power to validate against (need "
-                "battery_power_w, or battery_voltage_v and battery_current_a)",
-                source=str(f),
-                field="battery_power_w",
-            )
-        trips.append(trip)
-    return trips
+    return [load_trip(f, phases) for f in files]
+
+
+@dataclass(frozen=True)
+class Failure:
+    """A file of a batch that could not be used: its one-line error.
+
+    Attributes
+    ----------
+    file : str
+        The file as given.
+    error : str
+        The one-line message of its :class:`~evsim.errors.EvsimInputError`.
+    index : int
+        Its position among the files given.
+    """
+
+    file: str
+    error: str
+    index: int = 0
+
+    @property
+    def name(self) -> str:
+        """The file's short name (as :attr:`evsim.io.Trip.name`)."""
+        return trip_name(self.file)
+
+    def row(self) -> dict[str, Any]:
+        """The entry of the JSON ``files`` list: ``file``, ``name`` and ``error``."""
+        return {"file": self.file, "name": self.name, "error": self.error}
+
+    def line(self) -> str:
+        """The line of a text table: the name, then the error."""
+        return f"{self.name[:27]:<28s}failed: {self.error}"
+
+
+def each_file(
+    files: Iterable[str | Path], work: Callable[[str | Path], _T], *, keep_going: bool = True
+) -> tuple[list[_T], list[Failure]]:
+    """``work(file)`` for each file; with ``keep_going``, a file whose work raises an
+    :class:`~evsim.errors.EvsimInputError` becomes a :class:`Failure` and the others go on
+    (any other exception propagates); without it, the error propagates.
+
+    When every file fails with one and the same error that names no file (an option the
+    run cannot use, such as a time step of 0), that error is raised, once.
+
+    Returns
+    -------
+    (list, list of Failure)
+        The results of the files that worked, in order, and the failures.
+    """
+    done: list[_T] = []
+    failed: list[Failure] = []
+    first: EvsimInputError | None = None
+    for i, f in enumerate(files):
+        try:
+            done.append(work(f))
+        except EvsimInputError as exc:
+            if not keep_going:
+                raise
+            first = first or exc
+            failed.append(Failure(str(f), str(exc), i))
+    same = len({f.error for f in failed}) == 1
+    if first is not None and not done and first.source is None and same:
+        raise first
+    return done, failed
+
+
+def in_order(done: Sequence[Any], failed: Sequence[Failure]) -> list[Any]:
+    """The results and the failures of :func:`each_file` merged in the files' order."""
+    at = {f.index: f for f in failed}
+    rest = iter(done)
+    return [at[i] if i in at else next(rest) for i in range(len(done) + len(failed))]
 
 
 def trip_vehicle(vehicle: Vehicle, trip: Trip) -> Vehicle:
@@ -259,6 +340,42 @@ def compare(
 ) -> list[Comparison]:
     """Simulate every trip and pair it with its measurement."""
     return [Comparison(t, simulate_trip(vehicle, t, opts)) for t in trips]
+
+
+def compare_files(
+    vehicle: Vehicle,
+    files: Iterable[str | Path],
+    opts: RunOptions | None = None,
+    phases: Sequence[int] | None = None,
+    *,
+    keep_going: bool = True,
+) -> tuple[list[Comparison], list[Failure]]:
+    """Read and simulate each file (:func:`load_trip`, :func:`simulate_trip`).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    files : iterable of str or Path
+        The measured files.
+    opts : RunOptions, optional
+        How the trips are simulated.
+    phases : sequence of int, optional
+        D3 test phases to keep.
+    keep_going : bool, default True
+        A file that does not read or simulate (an
+        :class:`~evsim.errors.EvsimInputError`) is a :class:`Failure` and the others are
+        compared; False: its error propagates.
+
+    Returns
+    -------
+    (list of Comparison, list of Failure)
+    """
+
+    def one(file: str | Path) -> Comparison:
+        trip = load_trip(file, phases)
+        return Comparison(trip, simulate_trip(vehicle, trip, opts))
+
+    return each_file(files, one, keep_going=keep_going)
 
 
 def error_statistics(errors_pct: Sequence[float]) -> dict[str, Any]:
@@ -302,32 +419,39 @@ class ValidationResult:
     vehicle : str
         The vehicle's name.
     comparisons : list of Comparison
-        One per file, in the order given.
+        One per file compared, in the order given.
     title : str or None
         The first line of :meth:`format`; None: ``"<vehicle>: simulated against
         measured battery energy"``, ``""``: no title line.
+    failures : list of Failure
+        The files that could not be read or simulated (:func:`compare_files`).
     """
 
     vehicle: str
     comparisons: list[Comparison]
     title: str | None = None
+    failures: list[Failure] = field(default_factory=list)
 
     @property
     def summary(self) -> dict[str, Any]:
         """The figures of ``evsim validate --json``: ``vehicle``, ``files`` (each file's
-        :meth:`Comparison.row`) and ``summary`` (:func:`summarise`), JSON-ready."""
+        :meth:`Comparison.row`, or for a file that failed :meth:`Failure.row`, in the
+        order given) and ``summary`` (:func:`summarise` over the files compared, with
+        ``failed``: the count of files that failed), JSON-ready."""
+        stats = summarise(self.comparisons)
+        stats["failed"] = len(self.failures)
         return json_ready(
             {
                 "vehicle": self.vehicle,
-                "files": [c.row() for c in self.comparisons],
-                "summary": summarise(self.comparisons),
+                "files": [e.row() for e in in_order(self.comparisons, self.failures)],
+                "summary": stats,
             }
         )
 
     def to_pandas(self) -> pd.DataFrame:
-        """One row per file, the columns of :meth:`Comparison.row` (``file``, ``name``,
-        ``distance_km``, ``measured_battery_energy_wh``, ``simulated_battery_energy_wh``,
-        ``error_pct``, ...)."""
+        """One row per file compared, the columns of :meth:`Comparison.row` (``file``,
+        ``name``, ``distance_km``, ``measured_battery_energy_wh``,
+        ``simulated_battery_energy_wh``, ``error_pct``, ...)."""
         import pandas as pd
 
         return pd.DataFrame([c.row() for c in self.comparisons])
@@ -339,7 +463,7 @@ class ValidationResult:
             if self.title is None
             else self.title
         )
-        return _table(self.comparisons, title)
+        return _table(self.comparisons, title, self.failures)
 
     def plot(
         self, ax: Any = None, *, path: PlotPath | None = None, fmt: str | None = None
@@ -371,14 +495,20 @@ class ValidationResult:
         )
 
 
-def _table(comparisons: Sequence[Comparison], title: str = "") -> str:
-    """A plain-text table of the comparisons and their summary."""
+def _table(
+    comparisons: Sequence[Comparison], title: str = "", failures: Sequence[Failure] = ()
+) -> str:
+    """A plain-text table of the comparisons and their summary; a file that failed is a
+    line with its error, left out of the summary."""
     lines = [title] if title else []
     lines.append(
         f"{'file':<28s}{'km':>8s}{'meas Wh':>10s}{'sim Wh':>10s}{'meas Wh/km':>12s}"
         f"{'sim Wh/km':>11s}{'error %':>9s}"
     )
-    for c in comparisons:
+    for c in in_order(comparisons, failures):
+        if isinstance(c, Failure):
+            lines.append(c.line())
+            continue
         r = c.row()
         name = c.trip.name + (f" [{','.join(map(str, r['phases']))}]" if r["phases"] else "")
         per_km = (
@@ -396,6 +526,7 @@ def _table(comparisons: Sequence[Comparison], title: str = "") -> str:
         if c.not_comparable:
             lines.append(f"n/c {c.trip.name}: not comparable, {c.not_comparable}")
     s = summarise(comparisons)
+    failed = f"; {len(failures)} failed, left out" if failures else ""
     if s["n"]:
         lines.append(
             f"{s['n']} file(s): mean error {s['mean_error_pct']:+.2f} %, mean |error| "
@@ -403,7 +534,10 @@ def _table(comparisons: Sequence[Comparison], title: str = "") -> str:
             f"{s['median_abs_error_pct']:.2f} %, worst {s['worst_error_pct']:+.2f} % "
             f"({Path(s['worst_file']).name})"
             + (f"; {s['not_comparable']} not comparable, left out" if s["not_comparable"] else "")
+            + failed
         )
     elif s["not_comparable"]:
-        lines.append(f"no file comparable ({s['not_comparable']} not comparable)")
+        lines.append(f"no file comparable ({s['not_comparable']} not comparable{failed})")
+    elif failures:
+        lines.append(f"no file compared ({len(failures)} failed)")
     return "\n".join(lines)

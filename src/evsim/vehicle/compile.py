@@ -9,13 +9,14 @@ so the core may import it.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..core.layouts import PARAMS, Tables, record
 from ..errors import EvsimInputError
 from ..physics.battery import resistance_temperature_factor
+from ..physics.thermal import THERMAL_GRID_C, viscous_drag_factor, vogel_viscosity_ratio
 from ..physics.transmission import motor_power_regen_w
 from ..units import coastdown_si_from_lbf, radps_from_rpm
 from .components import (
@@ -152,7 +153,14 @@ def _compile(v: Vehicle) -> CompiledVehicle:
         dcdc_efficiency=aux.dcdc_efficiency,
         lv_battery_efficiency=aux.lv_battery_efficiency,
         base_load_w=aux.base_load_w,
+        **_thermal_params(v),
     )
+    rt_c, rt_f = np.zeros(1), np.ones(1)
+    if bat.resistance_temperature_table:
+        rt_c, rt_f = _cached(
+            read_resistance_temperature, v.resolve(bat.resistance_temperature_table)
+        )
+        rt_f = rt_f / float(np.interp(bat.reference_temperature_c, rt_c, rt_f))
     tables = Tables(
         mm.torque_nm,
         mm.speed_radps,
@@ -164,11 +172,61 @@ def _compile(v: Vehicle) -> CompiledVehicle:
         nl_loss,
         soc,
         *(np.ascontiguousarray(cell[:, j]) for j in range(cell.shape[1])),
+        *_thermal_tables(v, rt_c, rt_f),
     )
-    rt_c, rt_f = np.zeros(1), np.ones(1)
-    if bat.resistance_temperature_table:
-        rt_c, rt_f = _cached(
-            read_resistance_temperature, v.resolve(bat.resistance_temperature_table)
-        )
-        rt_f = rt_f / float(np.interp(bat.reference_temperature_c, rt_c, rt_f))
     return CompiledVehicle(params, tables, rt_c, rt_f)
+
+
+def _thermal_params(v: Vehicle) -> dict[str, Any]:
+    """The heat balances' parameters of :data:`evsim.core.layouts.PARAMS` (zeros and the
+    flags off for a vehicle without them)."""
+    out: dict[str, Any] = {}
+    bt, dt = v.battery_thermal, v.drivetrain_thermal
+    if bt is not None:
+        out.update(
+            pack_thermal=True,
+            pack_heat_capacity_j_per_k=bt.heat_capacity_j_per_k,
+            pack_ua_ambient_w_per_k=bt.ua_ambient_w_per_k,
+            pack_entropic_coefficient_v_per_k=bt.entropic_coefficient_v_per_k,
+            pack_heater_w=bt.heater_w,
+            pack_heater_on_below_c=bt.heater_on_below_c,
+            pack_heater_off_above_c=bt.heater_off_above_c,
+            pack_cooler_w=bt.cooler_w,
+            pack_cooler_cop=bt.cooler_cop,
+            pack_cooler_on_above_c=bt.cooler_on_above_c,
+            pack_cooler_off_below_c=bt.cooler_off_below_c,
+        )
+    if dt is not None:
+        _, b_n, _ = coastdown_si_from_lbf(0.0, dt.viscous_b_lbf_per_mph, 0.0)
+        out.update(
+            drivetrain_thermal=True,
+            drivetrain_viscous_b_n_per_mps=b_n,
+            drivetrain_heat_capacity_j_per_k=dt.heat_capacity_j_per_k,
+            drivetrain_ua_ambient_w_per_k=dt.ua_ambient_w_per_k,
+        )
+    return out
+
+
+def _share(table: list[tuple[float, float]], grid: np.ndarray) -> np.ndarray:
+    """A derating table on the thermal grid (1 everywhere when empty; held at its ends)."""
+    if not table:
+        return np.ones(grid.size)
+    t = np.array([a for a, _ in table], dtype=np.float64)
+    f = np.array([b for _, b in table], dtype=np.float64)
+    return np.interp(grid, t, f)
+
+
+def _thermal_tables(v: Vehicle, rt_c: np.ndarray, rt_f: np.ndarray) -> list[np.ndarray]:
+    """The tables of the heat balances on :data:`evsim.physics.thermal.THERMAL_GRID_C`:
+    cell resistance factor, charge and discharge shares, drivetrain drag factor."""
+    grid = THERMAL_GRID_C
+    r = resistance_temperature_factor(grid, rt_c, rt_f) if rt_c.size >= 2 else np.ones(grid.size)
+    bt, dt = v.battery_thermal, v.drivetrain_thermal
+    charge = _share(bt.charge_limit_by_temperature_c if bt else [], grid)
+    discharge = _share(bt.discharge_limit_by_temperature_c if bt else [], grid)
+    drag = np.ones(grid.size)
+    if dt is not None:
+        ratio = vogel_viscosity_ratio(grid, dt.reference_temperature_c, dt.vogel_b_k, dt.vogel_c_k)
+        # warmer than the reference, the road load holds (the factor's floor is 1)
+        drag = np.clip(viscous_drag_factor(ratio, dt.viscosity_exponent), 1.0, dt.max_drag_factor)
+    return [np.ascontiguousarray(x, dtype=np.float64) for x in (grid, r, charge, discharge, drag)]

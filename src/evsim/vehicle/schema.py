@@ -253,6 +253,116 @@ class Hvac(_Section):
     loop_time_constant_s: Annotated[float, Field(gt=0.0, le=1e4)] = 60.0
     #: Cabin temperature at the start [degC]; None = the ambient (a soaked car).
     cabin_start_c: Annotated[float, Field(ge=-60.0, le=80.0)] | None = None
+    #: Blower air flow at each fan level [kg/s] (eq H8, H11); empty: the ventilation is
+    #: part of ``ua_w_per_k`` and the cooling is limited by ``cooler_max_w`` alone.
+    fan_air_kg_per_s: dict[str, Annotated[float, Field(gt=0.0, le=2.0)]] = {}
+    #: The fan level when a run names none (a key of ``fan_air_kg_per_s``); ``blower_w``
+    #: is the blower's power at it.
+    fan: str | None = None
+    #: Share of the blower's air recirculated with the air intake on recirculation.
+    recirculation_share: Annotated[float, Field(ge=0.0, le=1.0)] = 0.8
+    #: Envelope area for the speed-dependent conductance (eq H9) [m2]; 0: constant UA.
+    envelope_area_m2: Annotated[float, Field(ge=0.0, le=100.0)] = 0.0
+    #: Glazing area the sun shines through, projected toward it, and its solar
+    #: transmittance (eq H10).
+    glazing_area_m2: Annotated[float, Field(ge=0.0, le=50.0)] = 0.0
+    glazing_transmittance: Annotated[float, Field(ge=0.0, le=1.0)] = 0.6
+    #: Evaporator air temperature [degC] and the condenser's temperature above ambient
+    #: [K] (eq H11, H13).
+    evaporator_c: Annotated[float, Field(ge=-5.0, le=20.0)] = 5.0
+    condenser_approach_k: Annotated[float, Field(ge=1.0, le=50.0)] = 15.0
+    #: Share of the Carnot COP the air conditioner reaches (eq H13); None: the constant
+    #: ``cooler_cop``.
+    cooler_second_law_efficiency: Annotated[float, Field(gt=0.0, le=1.0)] | None = None
+
+    @model_validator(mode="after")
+    def _fan_known(self) -> Hvac:
+        if self.fan is not None and self.fan not in self.fan_air_kg_per_s:
+            known = ", ".join(self.fan_air_kg_per_s) or "none given"
+            raise ValueError(
+                f"hvac.fan '{self.fan}' is not a level of hvac.fan_air_kg_per_s ({known})"
+            )
+        if self.fan_air_kg_per_s and self.fan is None:
+            raise ValueError("hvac.fan_air_kg_per_s needs hvac.fan, the default level")
+        return self
+
+
+TemperatureC = Annotated[float, Field(ge=-60.0, le=150.0)]
+#: ``[[temperature_c, fraction], ...]``: a power limit's share against temperature.
+DeratingTable = list[
+    Annotated[
+        tuple[Annotated[float, Field(ge=-60.0, le=150.0)], Annotated[float, Field(ge=0.0, le=1.0)]],
+        Strict(False),
+    ]
+]
+
+
+def _check_derating(table: list[tuple[float, float]], name: str) -> None:
+    temps = [t for t, _ in table]
+    if table and len(table) < 2:
+        raise ValueError(f"battery_thermal.{name} needs at least two points")
+    if any(b <= a for a, b in itertools.pairwise(temps)):
+        raise ValueError(f"battery_thermal.{name}: temperature must strictly increase")
+
+
+class BatteryThermal(_Section):
+    """Lumped heat balance of the pack (:mod:`evsim.physics.thermal`, eq T1-T4); on in
+    runs with an ambient temperature."""
+
+    #: Heat capacity of the pack: cells, modules and housing [J/K].
+    heat_capacity_j_per_k: Annotated[float, Field(gt=0.0, le=1e8)]
+    #: Conductance from the pack to the ambient through its housing [W/K].
+    ua_ambient_w_per_k: Annotated[float, Field(ge=0.0, le=1e4)]
+    #: dU_OC/dT of a cell, for the reversible heat (eq T3) [V/K].
+    entropic_coefficient_v_per_k: Annotated[float, Field(ge=-0.002, le=0.002)] = 0.0
+    #: Heat of the pack heater while on [W] (0: none while driving).
+    heater_w: Annotated[float, Field(ge=0.0, le=50_000.0)] = 0.0
+    heater_on_below_c: TemperatureC = 0.0
+    heater_off_above_c: TemperatureC = 5.0
+    #: Heat the pack cooling takes while on [W] (0: none).
+    cooler_w: Annotated[float, Field(ge=0.0, le=50_000.0)] = 0.0
+    cooler_cop: Annotated[float, Field(gt=0.0, le=10.0)] = 2.5
+    cooler_on_above_c: TemperatureC = 40.0
+    cooler_off_below_c: TemperatureC = 35.0
+    #: Share of the voltage-limited charge (regeneration) power the battery management
+    #: allows, against the pack temperature; empty: no derating.
+    charge_limit_by_temperature_c: DeratingTable = []
+    #: Likewise for discharge.
+    discharge_limit_by_temperature_c: DeratingTable = []
+
+    @model_validator(mode="after")
+    def _thermostats(self) -> BatteryThermal:
+        if self.heater_off_above_c <= self.heater_on_below_c:
+            raise ValueError(
+                "battery_thermal.heater_off_above_c must exceed battery_thermal.heater_on_below_c"
+            )
+        if self.cooler_on_above_c <= self.cooler_off_below_c:
+            raise ValueError(
+                "battery_thermal.cooler_on_above_c must exceed battery_thermal.cooler_off_below_c"
+            )
+        _check_derating(self.charge_limit_by_temperature_c, "charge_limit_by_temperature_c")
+        _check_derating(self.discharge_limit_by_temperature_c, "discharge_limit_by_temperature_c")
+        return self
+
+
+class DrivetrainThermal(_Section):
+    """Temperature of the running gear and its viscous drag (:mod:`evsim.physics.thermal`,
+    eq T1, T5-T7); on in runs with an ambient temperature."""
+
+    #: The speed-proportional part of the car's own running losses, warm, at the
+    #: reference temperature (on a dynamometer: target less set coefficient B) [lbf/mph].
+    viscous_b_lbf_per_mph: Annotated[float, Field(ge=0.0, le=5.0)]
+    #: Drivetrain temperature the road load holds at (warmed up) [degC].
+    reference_temperature_c: Annotated[float, Field(ge=-20.0, le=120.0)] = 35.0
+    #: Vogel constants of the oil, ``ln nu = a + b/(T + c)``, T in degC [K].
+    vogel_b_k: Annotated[float, Field(gt=0.0, le=5000.0)] = 870.0
+    vogel_c_k: Annotated[float, Field(gt=61.0, le=400.0)] = 113.5
+    #: Exponent of the viscosity in the drag (eq T6) [-].
+    viscosity_exponent: Annotated[float, Field(ge=0.0, le=1.5)] = 2.0 / 3.0
+    #: Largest drag factor (eq T6) [-], a bound for oil colder than its pour point.
+    max_drag_factor: Annotated[float, Field(ge=1.0, le=100.0)] = 20.0
+    heat_capacity_j_per_k: Annotated[float, Field(gt=0.0, le=1e7)]
+    ua_ambient_w_per_k: Annotated[float, Field(gt=0.0, le=1e4)]
 
 
 class Charger(_Section):
@@ -306,6 +416,8 @@ class Vehicle(_Section):
     battery: Battery
     auxiliaries: Auxiliaries = Auxiliaries()
     hvac: Hvac | None = None
+    battery_thermal: BatteryThermal | None = None
+    drivetrain_thermal: DrivetrainThermal | None = None
     charger: Charger | None = None
     sources: dict[str, str] = {}
     #: The public specifications a built vehicle came from (``build: bev``,

@@ -106,7 +106,7 @@ auxiliaries:
 # The paper's own runs use neither (climate off, battery energy only).
 hvac:
   setpoint_c: null
-  ua_w_per_k: 90.0
+  ua_w_per_k: 40.0
   heat_capacity_j_per_k: 60000.0
   control_time_constant_s: 300.0
   solar_w: 0.0
@@ -115,12 +115,38 @@ hvac:
   heater_cop: 1.0
   cooler_max_w: 4000.0
   cooler_cop: 2.0
-  blower_w: 150.0
+  blower_w: 100.0
   loop_heat_capacity_j_per_k: 23000.0
   core_ua_w_per_k: 100.0
   loop_max_c: 85.0
   loop_time_constant_s: 60.0
   cabin_start_c: null
+  fan_air_kg_per_s: {low: 0.03, mid: 0.06, high: 0.10}
+  fan: mid
+  recirculation_share: 0.8
+  envelope_area_m2: 12.0
+  glazing_area_m2: 1.5
+  glazing_transmittance: 0.6
+  evaporator_c: 5.0
+  condenser_approach_k: 15.0
+  cooler_second_law_efficiency: 0.4
+
+# Beyond the paper: the pack's heat balance (evsim.physics.thermal); it runs when a
+# run has an ambient temperature (the paper's runs have none).
+battery_thermal:
+  heat_capacity_j_per_k: 230000.0
+  ua_ambient_w_per_k: 15.0
+  entropic_coefficient_v_per_k: 0.0
+  heater_w: 0.0
+  cooler_w: 1000.0
+  cooler_cop: 2.5
+  cooler_on_above_c: 40.0
+  cooler_off_below_c: 35.0
+  charge_limit_by_temperature_c:
+    - [-10.0, 0.0]
+    - [10.0, 1.0]
+    - [45.0, 1.0]
+    - [55.0, 0.0]
 
 charger:
   # [ambient degC, DC battery energy / AC wall energy]
@@ -183,21 +209,43 @@ sources:
   auxiliaries.lv_battery_efficiency: "paper section 2.2.5 (lead acid 80 %)"
   auxiliaries.base_load_w: "paper case 1: no auxiliary load beyond the devices switched on"
   hvac.setpoint_c: "evsim choice: climate control off unless a run gives a set point"
-  hvac.ua_w_per_k: "evsim estimate for a compact cabin: conduction ~40 W/K (glazing ~3 m2 x 5 W/(m2 K), body ~9 m2 x 2.5 W/(m2 K)) plus fresh air 0.05 kg/s x 1006 J/(kg K) = 50 W/K; docs/model.md"
+  hvac.ua_w_per_k: "evsim estimate for a compact cabin at standstill: conduction ~40 W/K (glazing ~3 m2 x 5 W/(m2 K), body ~9 m2 x 2.5 W/(m2 K)); the fresh air is hvac.fan_air_kg_per_s (eq H8); docs/model.md"
+  hvac.fan_air_kg_per_s: "evsim estimate for a compact car's blower: about 100, 200 and 330 m3/h at 1.2 kg/m3 at the low, middle and high levels"
+  hvac.fan: "evsim choice: the middle level when a run names none (the automatic program's usual level)"
+  hvac.recirculation_share: "evsim estimate: recirculation keeps about a fifth fresh air (leaks, demisting)"
+  hvac.envelope_area_m2: "evsim estimate: glazing ~3 m2 and body ~9 m2, as hvac.ua_w_per_k"
+  hvac.glazing_area_m2: "evsim estimate: about half of the i3's ~3 m2 of glazing faces the sun"
+  hvac.glazing_transmittance: "evsim estimate: solar transmittance of tinted automotive glazing, 0.5-0.7"
+  hvac.evaporator_c: "evsim estimate: evaporator air held a little above freezing (the usual anti-icing set point)"
+  hvac.condenser_approach_k: "evsim estimate: the condenser about 15 K above the ambient air"
+  hvac.cooler_second_law_efficiency: "evsim estimate: an electric A/C compressor reaches a COP of about 2.5 at 35 degC, 0.4 of the Carnot COP between a 5 degC evaporator and a 50 degC condenser (eq H13); automotive systems span about 1.5-3"
   hvac.heat_capacity_j_per_k: "evsim estimate: cabin air ~3.5 kJ/K plus ~50 kg of seats and trim at ~1.1 kJ/(kg K) that warm with the air in the first half hour; docs/model.md"
   hvac.control_time_constant_s: "evsim choice: automatic climate control pulls the cabin to the set point in a few minutes, the heater at full power meanwhile"
-  hvac.solar_w: "evsim choice: no solar load (dynamometer cell without lamps; a user sets it for sunny road trips)"
+  hvac.solar_w: "evsim choice: no fixed solar load; a run gives the sun as --solar-w-per-m2 (eq H10)"
   hvac.occupant_w: "ASHRAE Handbook Fundamentals, sensible heat of one seated adult ~70-100 W"
   hvac.heater_max_w: "BMW i3 (I01) high-voltage electric heater, 5.5 kW; the TUM i3 logs show heating power up to about 5.8 kW"
   hvac.heater_cop: "resistive (PTC) heater: all electrical power becomes heat; the 2014 i3 without the heat-pump option"
   hvac.cooler_max_w: "evsim estimate: 4 kW cooling capacity, typical of a compact car's electric A/C compressor"
-  hvac.cooler_cop: "evsim estimate: COP ~2 for an R134a vehicle A/C at 25-35 degC ambient"
-  hvac.blower_w: "evsim estimate: cabin blower at an automatic low level, ~150 W drawn through the DC/DC converter"
+  hvac.cooler_cop: "evsim estimate: COP ~2 for an R134a vehicle A/C at 25-35 degC ambient (used only without hvac.cooler_second_law_efficiency)"
+  hvac.blower_w: "evsim estimate: the cabin blower at the middle fan level, ~100 W drawn through the DC/DC converter (the fan laws give the other levels, eq H14)"
   hvac.loop_heat_capacity_j_per_k: "evsim estimate: ~4 L of water-glycol (4.3 kg x 3.6 kJ/(kg K)) plus ~8 kg of heater, heater core and pipes (~7 kJ/K)"
   hvac.core_ua_w_per_k: "evsim estimate: a heater core that gives ~6.5 kW with the loop at 85 degC and the cabin air at 20 degC"
   hvac.loop_max_c: "the TUM i3 logs' requested coolant temperature at full heating, 85 degC"
   hvac.loop_time_constant_s: "evsim choice: the heater brings the loop to its target within about a minute, power permitting"
   hvac.cabin_start_c: "evsim choice: a soaked car starts with the cabin at ambient"
   charger.efficiency_by_ambient_c: "Argonne D3 BMW i3 (2014) recharges after the day's tests: DC energy used / AC wall energy = 18564/21053 at 22 degC, 18834/21538 at 35, 18025/20737 at 4, 17635/20527 at -4, 16626/20128 at -17 degC"
+  drivetrain_thermal: "evsim choice: none for the paper's car, whose road load (eq 24-28) is the paper's, not a measured coast-down holding the running losses; bmw-i3-2014-bev has one"
+  battery_thermal.heat_capacity_j_per_k: "BMW i3 (2013) technical data: high-voltage battery 230 kg; x about 1.0 kJ/(kg K), the specific heat of Li-ion cells (0.8-1.1 kJ/(kg K), e.g. Maleki et al., J. Electrochem. Soc. 146 (1999) 947) and of the aluminium housing (0.9)"
+  battery_thermal.ua_ambient_w_per_k: "evsim estimate: the closed underfloor housing, about 4 m2 at about 4 W/(m2 K) to the air beneath: a soaked pack's time constant C/UA of about 4 h"
+  battery_thermal.entropic_coefficient_v_per_k: "evsim choice: 0; an NMC/graphite cell's dU/dT is of the order of +-0.1 mV/K and changes sign with SoC, its heat a few per cent of the Joule heat at these currents"
+  battery_thermal.heater_w: "from the measured channels: at -17 degC the car draws its 250 W base load alone during the 600 s soak of Argonne D3 test 61505044 and only the cabin heater's 5.5 kW at standstill after the cold start, so no pack heating while driving"
+  battery_thermal.heater_on_below_c: "evsim choice, with no heater while driving (battery_thermal.heater_w 0): a thermostat at 0..5 degC"
+  battery_thermal.heater_off_above_c: "as battery_thermal.heater_on_below_c"
+  battery_thermal.cooler_cop: "as battery_thermal.cooler_w"
+  battery_thermal.cooler_on_above_c: "as battery_thermal.cooler_w"
+  battery_thermal.cooler_off_below_c: "as battery_thermal.cooler_w"
+  battery_thermal.discharge_limit_by_temperature_c: "evsim choice: no derating of discharge beyond the voltage limits of the cold cell's resistance"
+  battery_thermal.cooler_w: "evsim estimate: the refrigerant cooling of the i3's pack, 1 kW of heat at a COP of 2.5, on above 40 degC and off below 35 degC"
+  battery_thermal.charge_limit_by_temperature_c: "evsim estimate of a battery management's derating of charge power: NMC cells are charged within 0..45 degC (lithium plating below); short regeneration pulses allowed from -10 degC rising to the full voltage-limited power at +10 degC, and none above 55 degC"
   auxiliaries.devices_w: "paper Table 3"
   auxiliaries.case2: "paper section 3.1 (devices active in each test)"

@@ -229,3 +229,77 @@ def test_sample_files_have_no_parked_interval():
                 continue
             trip = read_trip(f)
             assert parked_mask(trip.time_s, trip.speed_mps, trip.battery_power_w) is None, f
+
+
+def test_a_soak_with_the_climate_off_draws_the_base_load_only(bev):
+    from dataclasses import replace
+
+    t = np.arange(0.0, 1201.0)
+    v = np.where((t > 300) & (t < 900), 0.0, 8.0)
+    v[:5] = 0.0
+    off = np.where((t >= 400) & (t <= 800), 1.0, 0.0)
+    base = evsim.Cycle("soak", t, v)
+    soaked = replace(base, climate_off=off)
+    on = evsim.simulate(bev, base, ambient_c=-10.0, cabin_setpoint_c=22.0)
+    r = evsim.simulate(bev, soaked, ambient_c=-10.0, cabin_setpoint_c=22.0)
+    mid = (r.time_s > 420) & (r.time_s < 780)
+    # in the soak: the base load alone (no heater, no blower)
+    assert r.channel("aux_power_w")[mid] == pytest.approx(bev.auxiliaries.base_load_w)
+    assert on.channel("aux_power_w")[mid].min() > 1000.0
+    # after it the cabin has cooled: the heater works harder than without the soak
+    after = (r.time_s > 800) & (r.time_s < 860)
+    assert r.hvac_power_w[after].mean() > on.hvac_power_w[after].mean()
+
+
+def test_condition_options_on_the_command_line(run_cli, one_line_error):
+    ok = run_cli(
+        "run",
+        "--cycle",
+        "udds",
+        "--vehicle",
+        "bmw-i3-2014-bev",
+        "--ambient-c",
+        "-5",
+        "--tyres",
+        "winter",
+        "--road",
+        "wet",
+        "--wind-mps",
+        "5",
+        "--wind-deg",
+        "0",
+        "--cabin-setpoint-c",
+        "21",
+        "--fan",
+        "high",
+        "--air",
+        "recirculation",
+        "--solar-w-per-m2",
+        "300",
+        "--battery-start-c",
+        "10",
+        "--json",
+    )
+    assert ok.returncode == 0, ok.stderr
+    import json
+
+    s = json.loads(ok.stdout)
+    assert s["pack_temp_start_c"] == 10.0 and s["hvac_energy_wh"] > 0.0
+    for args, field in [
+        (["--fan", "turbo"], "fan"),
+        (["--solar-w-per-m2", "-1"], "solar_w_per_m2"),
+        (["--wind-mps", "100"], "wind_mps"),
+        (["--battery-start-c", "nan"], "--battery-start-c"),
+    ]:
+        bad = run_cli(
+            "run",
+            "--cycle",
+            "udds",
+            "--vehicle",
+            "bmw-i3-2014-bev",
+            "--cabin-setpoint-c",
+            "21",
+            *args,
+        )
+        assert bad.returncode == 1
+        one_line_error(bad.stderr, field)

@@ -118,7 +118,7 @@ def small() -> pd.DataFrame:
 # ------------------------------------------------------------------------ the spec's checks
 BAD_SPECS = [
     ({"speed": 1}, "field 'speed'", "unknown key"),
-    ({"grid": {"wind_mps": [1]}}, "field 'grid.wind_mps'", "not a run option"),
+    ({"grid": {"headwind_kmh": [1]}}, "field 'grid.headwind_kmh'", "not a run option"),
     ({"grid": {"ambient_c": []}}, "field 'grid.ambient_c'", "non-empty list"),
     ({"grid": {"ambient_c": [0, 0.0]}}, "field 'grid.ambient_c'", "given twice"),
     ({"grid": {"ambient_c": [500]}}, "field 'grid.ambient_c'", "value 500"),

@@ -80,6 +80,18 @@ GRID_OPTIONS = (
     "rolling_scale",
     "mode",
     "aux",
+    "cabin_start_c",
+    "battery_start_c",
+    "drivetrain_start_c",
+    "solar_w_per_m2",
+    "fan",
+    "air",
+    "relative_humidity",
+    "tyres",
+    "road",
+    "wind_mps",
+    "wind_deg",
+    "thermal",
 )
 #: Keys of a sweep spec.
 SPEC_KEYS = ("vehicles", "cycles", "grid", "range", "samples", "seed", "uncertainty", "batch_size")

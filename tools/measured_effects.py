@@ -54,9 +54,10 @@ FILES = [
     ("anl_d3_bmw_i3_2014/61505014 Test Data.txt.gz", {}),
     ("anl_d3_bmw_i3_2014/61505026 Test Data.txt.gz", {"fan": "low", "solar_w_per_m2": 850.0}),
     ("anl_d3_bmw_i3_2014/61505044 Test Data.txt.gz", {"fan": "mid"}),
-] + [(f"tum_bmw_i3_trips/Trip{n}.csv.gz", {}) for n in (
-    "A01", "A02", "A03", "A04", "A05", "A06", "B02", "B03"
-)]
+] + [
+    (f"tum_bmw_i3_trips/Trip{n}.csv.gz", {})
+    for n in ("A01", "A02", "A03", "A04", "A05", "A06", "B02", "B03")
+]
 
 
 def _error(vehicle: evsim.Vehicle, trip, opts: RunOptions) -> float:

@@ -169,6 +169,7 @@ def _run_options(args: argparse.Namespace) -> Any:
         "rolling_scale": number("rolling_scale", "--rolling-scale"),
         "cabin_start_c": number("cabin_start_c", "--cabin-start-c"),
         "battery_start_c": number("battery_start_c", "--battery-start-c"),
+        "drivetrain_start_c": number("drivetrain_start_c", "--drivetrain-start-c"),
         "solar_w_per_m2": number("solar_w_per_m2", "--solar-w-per-m2"),
         "relative_humidity": number("relative_humidity", "--relative-humidity"),
         "fan": getattr(args, "fan", None),
@@ -241,6 +242,17 @@ def _cmd_validate(args: argparse.Namespace) -> int:
     vehicle = _vehicle_from_args(args)
     opts = _run_options(args)
     phases = _parse_phases(args.phases)
+    samples, seed, spec = 0, None, None
+    if args.samples is not None:
+        from .studies.band import check_samples, check_seed, load_band_uncertainty
+
+        samples = check_samples(args.samples, "--samples")
+        seed = check_seed(args.seed, "--seed")
+        spec = load_band_uncertainty(args.uncertainty) if samples else None
+    else:
+        for given, flag in ((args.seed, "--seed"), (args.uncertainty, "--uncertainty")):
+            if given is not None:
+                raise EvsimInputError("needs --samples (the band)", field=flag, value=given)
     plot_dir = None
     if args.plot_dir:
         plot_dir = Path(args.plot_dir)
@@ -282,7 +294,14 @@ def _cmd_validate(args: argparse.Namespace) -> int:
             if created:
                 shutil.rmtree(plot_dir, ignore_errors=True)
             raise
-    _print_result(ValidationResult(vehicle.name, comps, failures=failures), args.json)
+    if samples:
+        from .studies.band import validation_band
+
+        validation_band(vehicle, comps, opts, samples=samples, seed=seed, spec=spec)
+    result = ValidationResult(
+        vehicle.name, comps, failures=failures, band_samples=samples, band_seed=seed
+    )
+    _print_result(result, args.json)
     return _batch_failed(
         failures, len(args.files), "see the JSON" if args.json else "see the table"
     )
@@ -625,6 +644,11 @@ def _add_condition_options(p: argparse.ArgumentParser) -> None:
         help="pack temperature at the start in degC (default: measured, else ambient)",
     )
     p.add_argument(
+        "--drivetrain-start-c",
+        default=None,
+        help="drivetrain temperature at the start in degC (default: ambient, soaked)",
+    )
+    p.add_argument(
         "--solar-w-per-m2", default=None, help="sun on the glazing in W/m2 (default: none)"
     )
     p.add_argument(
@@ -757,6 +781,20 @@ def build_parser() -> argparse.ArgumentParser:
         "--plot-dir",
         metavar="DIR",
         help="write an overlay plot (speed, battery power, SoC) per file here",
+    )
+    va.add_argument(
+        "--samples",
+        default=None,
+        metavar="N",
+        help="uncertainty band: N Monte Carlo samples per file, the P10-P90 of the "
+        "simulated battery energy (default and 0: no band)",
+    )
+    va.add_argument("--seed", default=None, metavar="S", help="random seed of the band")
+    va.add_argument(
+        "--uncertainty",
+        default=None,
+        metavar="FILE",
+        help="YAML distributions of the band, replacing the shipped ones they name",
     )
     va.set_defaults(func=_cmd_validate)
 

@@ -34,6 +34,12 @@ LB_TO_KG = 0.45359237
 """One pound (avoirdupois) in kilograms (exact)."""
 J_PER_WH = 3600.0
 """One watt hour in joules (exact)."""
+FT_TO_M = 0.3048
+"""One international foot in metres (exact)."""
+ZERO_C_K = 273.15
+"""0 degC in kelvin (exact)."""
+DEGF_PER_K = 1.8
+"""Degrees Fahrenheit per kelvin (exact)."""
 WH_PER_J = 1.0 / J_PER_WH
 """One joule in watt hours."""
 

@@ -28,7 +28,7 @@ from ..errors import EvsimInputError, MeasuredDataWarning
 from ..limits import limit
 from ..plausible import MAX_SPEED_KMH, MAX_SPEED_MPS
 from ..textfile import decode_input, read_input
-from ..units import KMH_TO_MPS, MPH_TO_MPS
+from ..units import DEGF_PER_K, FT_TO_M, KMH_TO_MPS, MPH_TO_MPS, ZERO_C_K
 
 #: Measured speeds down to minus this are logger noise at standstill and read as 0 [m/s]
 #: (0.36 km/h, 0.22 mph); anything more negative is an error.
@@ -358,8 +358,8 @@ _CONVERTIBLE: dict[str, tuple[str, float, float]] = {
     "km/h": ("speed", KMH_TO_MPS, 0.0),
     "mph": ("speed", MPH_TO_MPS, 0.0),
     "degc": ("temperature", 1.0, 0.0),
-    "degf": ("temperature", 5.0 / 9.0, -32.0 * 5.0 / 9.0),
-    "k": ("temperature", 1.0, -273.15),
+    "degf": ("temperature", 1.0 / DEGF_PER_K, -32.0 / DEGF_PER_K),
+    "k": ("temperature", 1.0, -ZERO_C_K),
     "w": ("power", 1.0, 0.0),
     "kw": ("power", 1000.0, 0.0),
     "s": ("time", 1.0, 0.0),
@@ -368,7 +368,7 @@ _CONVERTIBLE: dict[str, tuple[str, float, float]] = {
     "h": ("time", 3600.0, 0.0),
     "m": ("length", 1.0, 0.0),
     "km": ("length", 1000.0, 0.0),
-    "ft": ("length", 0.3048, 0.0),
+    "ft": ("length", FT_TO_M, 0.0),
     "v": ("voltage", 1.0, 0.0),
     "mv": ("voltage", 1e-3, 0.0),
     "kv": ("voltage", 1e3, 0.0),

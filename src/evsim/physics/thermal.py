@@ -62,11 +62,13 @@ import math
 import numpy as np
 from numba import njit
 
+from ..units import ZERO_C_K
+
 #: Temperatures of the compiled thermal tables [degC]: every 1 K (linear interpolation
 #: between them is within 0.1 % of the laws above).
 THERMAL_GRID_C = np.arange(-60.0, 150.5, 1.0)
-#: Absolute zero offset [K].
-KELVIN = 273.15
+#: 0 degC in kelvin, for the entropic heat (eq T3).
+KELVIN = ZERO_C_K
 
 
 @njit(cache=True)

@@ -41,6 +41,8 @@ if TYPE_CHECKING:
     import pandas as pd
     from matplotlib.figure import Figure
 
+    from .band import FileBand
+
 
 _T = TypeVar("_T")
 
@@ -56,6 +58,8 @@ class Comparison:
 
     trip: Trip
     result: Result
+    #: The uncertainty band of the simulated energy (:mod:`evsim.studies.band`), or None.
+    band: FileBand | None = None
 
     @property
     def measured_wh(self) -> float:
@@ -130,6 +134,7 @@ class Comparison:
             "hvac_energy_wh": r.hvac_energy_wh,
             "wall_energy_wh": r.wall_energy_wh,
             "max_speed_error_kmh": float(np.max(np.abs(r.speed_error_kmh))),
+            **({} if self.band is None else self.band.row()),
         }
 
     @property
@@ -168,7 +173,9 @@ class Comparison:
 
     def format(self) -> str:
         """This file's line of the ``evsim validate`` table, with its header and summary."""
-        return _table([self])
+        if self.band is None:
+            return _table([self])
+        return _table([self], band_samples=self.band.samples, band_seed=self.band.seed)
 
     def plot(
         self, ax: Any = None, *, path: PlotPath | None = None, fmt: str | None = None
@@ -409,6 +416,20 @@ def summarise(comparisons: Sequence[Comparison]) -> dict[str, Any]:
     return stats
 
 
+def band_statistics(comparisons: Sequence[Comparison]) -> dict[str, Any]:
+    """The band's figures over the comparable files that have one
+    (:attr:`Comparison.band`): ``band_coverage_pct``, the share whose measured battery
+    energy lies within P10..P90 [%], and ``band_width_median_pct``, the median of
+    ``100 (P90 - P10) / P50`` [%] (None without such a file)."""
+    with_band = [c for c in comparisons if c.band is not None and c.not_comparable is None]
+    inside = [c.band.inside(c.measured_wh) for c in with_band]  # type: ignore[union-attr]
+    widths = [w for c in with_band if (w := c.band.width_pct) is not None]  # type: ignore[union-attr]
+    return {
+        "band_coverage_pct": 100.0 * sum(inside) / len(inside) if inside else None,
+        "band_width_median_pct": float(np.median(widths)) if widths else None,
+    }
+
+
 @dataclass
 class ValidationResult:
     """A validation of several measured files (``evsim validate``), following the result
@@ -425,21 +446,34 @@ class ValidationResult:
         measured battery energy"``, ``""``: no title line.
     failures : list of Failure
         The files that could not be read or simulated (:func:`compare_files`).
+    band_samples : int
+        Samples of the uncertainty band of each file (:mod:`evsim.studies.band`); 0: no
+        band.
+    band_seed : int or None
+        The band's seed.
     """
 
     vehicle: str
     comparisons: list[Comparison]
     title: str | None = None
     failures: list[Failure] = field(default_factory=list)
+    band_samples: int = 0
+    band_seed: int | None = None
 
     @property
     def summary(self) -> dict[str, Any]:
         """The figures of ``evsim validate --json``: ``vehicle``, ``files`` (each file's
         :meth:`Comparison.row`, or for a file that failed :meth:`Failure.row`, in the
         order given) and ``summary`` (:func:`summarise` over the files compared, with
-        ``failed``: the count of files that failed), JSON-ready."""
+        ``failed``: the count of files that failed), JSON-ready. With a band
+        (``band_samples`` > 0) each file that compared has its P10, P50 and P90 and
+        ``summary`` has :func:`band_statistics`, ``samples`` and ``seed``."""
         stats = summarise(self.comparisons)
         stats["failed"] = len(self.failures)
+        if self.band_samples:
+            stats.update(band_statistics(self.comparisons))
+            stats["samples"] = self.band_samples
+            stats["seed"] = self.band_seed
         return json_ready(
             {
                 "vehicle": self.vehicle,
@@ -463,7 +497,7 @@ class ValidationResult:
             if self.title is None
             else self.title
         )
-        return _table(self.comparisons, title, self.failures)
+        return _table(self.comparisons, title, self.failures, self.band_samples, self.band_seed)
 
     def plot(
         self, ax: Any = None, *, path: PlotPath | None = None, fmt: str | None = None
@@ -496,14 +530,21 @@ class ValidationResult:
 
 
 def _table(
-    comparisons: Sequence[Comparison], title: str = "", failures: Sequence[Failure] = ()
+    comparisons: Sequence[Comparison],
+    title: str = "",
+    failures: Sequence[Failure] = (),
+    band_samples: int = 0,
+    band_seed: int | None = None,
 ) -> str:
     """A plain-text table of the comparisons and their summary; a file that failed is a
-    line with its error, left out of the summary."""
+    line with its error, left out of the summary. With a band (``band_samples`` > 0),
+    each file's P10..P90 and whether the measured energy lies within, and a line with
+    the coverage and the median width."""
     lines = [title] if title else []
     lines.append(
         f"{'file':<28s}{'km':>8s}{'meas Wh':>10s}{'sim Wh':>10s}{'meas Wh/km':>12s}"
         f"{'sim Wh/km':>11s}{'error %':>9s}"
+        + (f"{'P10 Wh':>10s}{'P90 Wh':>10s}{'in':>4s}" if band_samples else "")
     )
     for c in in_order(comparisons, failures):
         if isinstance(c, Failure):
@@ -517,10 +558,14 @@ def _table(
             else f"{'-':>12s}{'-':>11s}"
         )
         err = "n/c" if r["error_pct"] is None else f"{r['error_pct']:+.2f}"
+        band = ""
+        if band_samples and c.band is not None:
+            hit = "-" if c.not_comparable else ("yes" if c.band.inside(c.measured_wh) else "no")
+            band = f"{c.band.p10:>10.1f}{c.band.p90:>10.1f}{hit:>4s}"
         lines.append(
             f"{name[:27]:<28s}{r['distance_km']:>8.2f}"
             f"{r['measured_battery_energy_wh']:>10.1f}"
-            f"{r['simulated_battery_energy_wh']:>10.1f}{per_km}{err:>9s}"
+            f"{r['simulated_battery_energy_wh']:>10.1f}{per_km}{err:>9s}{band}"
         )
     for c in comparisons:
         if c.not_comparable:
@@ -540,4 +585,17 @@ def _table(
         lines.append(f"no file comparable ({s['not_comparable']} not comparable{failed})")
     elif failures:
         lines.append(f"no file compared ({len(failures)} failed)")
+    if band_samples:
+        b = band_statistics(comparisons)
+        n_band = sum(c.band is not None and c.not_comparable is None for c in comparisons)
+        if b["band_coverage_pct"] is not None:
+            inside = round(b["band_coverage_pct"] * n_band / 100.0)
+            width = b["band_width_median_pct"]
+            lines.append(
+                f"band P10-P90 ({band_samples} samples, seed {band_seed}): measured inside "
+                f"for {inside} of {n_band} file(s), coverage {b['band_coverage_pct']:.1f} %; "
+                "median width " + ("n/a" if width is None else f"{width:.1f} %") + " of P50"
+            )
+        else:
+            lines.append(f"band P10-P90 ({band_samples} samples, seed {band_seed}): no file")
     return "\n".join(lines)

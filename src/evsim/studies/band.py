@@ -1,0 +1,473 @@
+"""Uncertainty band of a validation: the simulated battery energy of a measured file
+under what a validation run cannot know about the real trip.
+
+A validation (:mod:`evsim.studies.validation`) drives the measured speed trace with the
+vehicle's figures. The real car on the real road differed from them in ways the file
+does not record; each sample of the band draws one perturbation of four inputs from
+the distributions of a :class:`BandSpec` (shipped in
+``data/uncertainty/validate-default.yaml``, each with how it was derived from the TUM
+trips, ``tools/derive_validate_uncertainty.py``) and simulates the file again:
+
+==========================  ========  ================================================
+input                       kind      applied as
+==========================  ========  ================================================
+``road_load_scale``         factor    the road load: coast-down A, B and C together
+                                      (``road_load.coastdown``), or the rolling
+                                      coefficient and the drag coefficient
+                                      (``road_load.rolling_base_coefficient``,
+                                      ``body.drag_coefficient``) for the paper's model
+``base_load_w``             additive  the always-on electrical load
+                                      (``auxiliaries.base_load_w``, total >= 0) [W]
+``climate_measured_scale``  factor    the file's measured climate power (heating and
+                                      A/C), when the run takes it as the climate load
+``climate_model_scale``     factor    the modelled climate load, when the run models
+                                      it (a cabin set point)
+==========================  ========  ================================================
+
+One of the two climate factors applies to a file, the one of the climate load its run
+takes. On a measured file the speed trace is given: there is no driver to draw.
+
+The P10, P50 and P90 of the sampled energies form the file's band (:class:`FileBand`,
+in :attr:`evsim.studies.validation.Comparison.band`). The draws come from one PCG64
+generator seeded with the seed; sample ``k`` has the same draws in every file, so the
+same seed gives the same band. The samples run on threads that stop before their next
+run when the user interrupts (:func:`evsim.studies.threads.run_shares`).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import threading
+import time
+import warnings
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, ValidationError
+
+from ..core import loop
+from ..errors import EvsimInputError, LongRunWarning
+from ..limits import limit
+from ..results import totals_energy_wh
+from ..simulation import Prepared, RunOptions
+from ..vehicle.schema import Vehicle
+from ..yamlfile import load_yaml
+from .montecarlo import Distribution
+from .threads import check, run_shares
+from .validation import Comparison, ValidationResult, compare_files, prepare_trip
+
+#: Uncertain inputs of a validation: name -> how the draw applies, added to the
+#: vehicle's figure or as a factor on it.
+INPUTS: dict[str, str] = {
+    "road_load_scale": "factor",
+    "base_load_w": "additive",
+    "climate_measured_scale": "factor",
+    "climate_model_scale": "factor",
+}
+#: The draw of each input that leaves the run as the plain validation's.
+NEUTRAL: dict[str, float] = {
+    "road_load_scale": 1.0,
+    "base_load_w": 0.0,
+    "climate_measured_scale": 1.0,
+    "climate_model_scale": 1.0,
+}
+#: The percentiles of the band.
+BAND_PERCENTILES = (10.0, 50.0, 90.0)
+
+
+class BandSpec(BaseModel):
+    """The distributions of the uncertain inputs of a validation (:data:`INPUTS`)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    road_load_scale: Distribution
+    base_load_w: Distribution
+    climate_measured_scale: Distribution
+    climate_model_scale: Distribution
+
+    def scaled(self, k: float) -> BandSpec:
+        """Every spread times ``k`` (0: no uncertainty, every input at its centre)."""
+        return BandSpec(**{n: getattr(self, n).scaled(k) for n in INPUTS})
+
+    @classmethod
+    def neutral(cls) -> BandSpec:
+        """Every input fixed at its :data:`NEUTRAL` value: the band is the plain run."""
+        return cls(**{n: Distribution(distribution="fixed", value=v) for n, v in NEUTRAL.items()})
+
+
+def default_band_uncertainty_path() -> Path:
+    """The shipped distributions of the validation band."""
+    return Path(str(resources.files("evsim") / "data" / "uncertainty" / "validate-default.yaml"))
+
+
+def load_band_uncertainty(path: str | Path | None = None) -> BandSpec:
+    """The shipped distributions, with the entries of ``path`` (YAML) replacing theirs.
+
+    Parameters
+    ----------
+    path : str or Path, optional
+        A YAML mapping of input names (:data:`INPUTS`) to distributions.
+
+    Returns
+    -------
+    BandSpec
+
+    Raises
+    ------
+    EvsimInputError
+        The file does not read, names an unknown input or holds a bad distribution.
+    """
+    base = load_yaml(default_band_uncertainty_path())
+    if path is not None:
+        p = Path(path)
+        user = load_yaml(p)
+        if not isinstance(user, Mapping) or not user:
+            raise EvsimInputError(
+                "expected a mapping of input names to distributions",
+                source=str(p),
+                field="--uncertainty",
+            )
+        for k, val in user.items():
+            if k not in INPUTS:
+                raise EvsimInputError(
+                    f"unknown input (expected one of {', '.join(INPUTS)})",
+                    source=str(p),
+                    field=str(k),
+                )
+            base[k] = val
+    try:
+        return BandSpec(**base)
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        where = ".".join(str(x) for x in err["loc"])
+        raise EvsimInputError(
+            err["msg"],
+            source=str(path or default_band_uncertainty_path()),
+            field=where,
+            value=err.get("input"),
+        ) from None
+
+
+def check_samples(value: Any, field: str = "samples") -> int:
+    """``value`` as a sample count within ``0..max_samples`` (:mod:`evsim.limits`): an
+    int, or the text of one (a command-line argument).
+
+    Raises
+    ------
+    EvsimInputError
+        Not a whole number, negative or above the limit; names ``field``.
+    """
+    most = limit("max_samples")
+    n: int | None = None
+    if isinstance(value, str):
+        try:
+            n = int(value.strip())
+        except ValueError:
+            n = None
+    elif isinstance(value, int) and not isinstance(value, bool):
+        n = value
+    if n is None or not 0 <= n <= most:
+        raise EvsimInputError(
+            f"must be a whole number in 0..{most:,} (limit max_samples, EVSIM_MAX_SAMPLES)",
+            field=field,
+            value=value,
+        )
+    return n
+
+
+def check_seed(value: Any, field: str = "seed") -> int | None:
+    """``value`` as a seed (None, or a whole number in 0..2**63-1; an int or its text).
+
+    Raises
+    ------
+    EvsimInputError
+        Not a whole number in range; names ``field``.
+    """
+    if value is None:
+        return None
+    n: int | None = None
+    if isinstance(value, str):
+        try:
+            n = int(value.strip())
+        except ValueError:
+            n = None
+    elif isinstance(value, int) and not isinstance(value, bool):
+        n = value
+    if n is None or not 0 <= n < 2**63:
+        raise EvsimInputError("must be a whole number in 0..2**63-1", field=field, value=value)
+    return n
+
+
+def draw_band_samples(spec: BandSpec, samples: int, seed: int | None) -> dict[str, np.ndarray]:
+    """The draws of ``samples`` samples, input by input (:data:`INPUTS`' order) from one
+    PCG64 generator seeded with ``seed``."""
+    rng = np.random.default_rng(seed)
+    return {n: getattr(spec, n).sample(rng, samples) for n in INPUTS}
+
+
+def road_load_overrides(vehicle: Vehicle, k: float) -> dict[str, float]:
+    """The vehicle overrides of a road load ``k`` times the vehicle's: coast-down A, B
+    and C, or for the paper's road load the rolling and the drag coefficient."""
+    rl = vehicle.road_load
+    if rl.model == "coastdown" and rl.coastdown is not None:
+        c = rl.coastdown
+        return {
+            "road_load.coastdown.a_lbf": c.a_lbf * k,
+            "road_load.coastdown.b_lbf_per_mph": c.b_lbf_per_mph * k,
+            "road_load.coastdown.c_lbf_per_mph2": c.c_lbf_per_mph2 * k,
+        }
+    return {
+        "road_load.rolling_base_coefficient": rl.rolling_base_coefficient * k,
+        "body.drag_coefficient": vehicle.body.drag_coefficient * k,
+    }
+
+
+def perturbed_vehicle(vehicle: Vehicle, x: Mapping[str, float]) -> Vehicle:
+    """The vehicle of one sample: its road load times ``x["road_load_scale"]`` and
+    ``x["base_load_w"]`` added to its base load (at least 0), validated again."""
+    over: dict[str, float] = road_load_overrides(vehicle, x["road_load_scale"])
+    base = vehicle.auxiliaries.base_load_w
+    over["auxiliaries.base_load_w"] = max(base + x["base_load_w"], 0.0)
+    return vehicle.with_overrides(over)
+
+
+def climate_load_w(prep: Prepared) -> tuple[str | None, np.ndarray | None]:
+    """Which climate load a prepared run takes and its trace on the run's grid [W]:
+    ``("model", ...)`` when the climate model is on, ``("measured", ...)`` when the
+    file's measured climate power is the load, else ``(None, None)``."""
+    if prep.hvac_w is not None:
+        return "model", prep.hvac_w
+    c = prep.cycle
+    if c.aux_is_climate and c.aux_power_w is not None:
+        return "measured", c.resample_series(prep.dt_s, c.aux_power_w, 0.0)
+    return None, None
+
+
+@dataclass
+class FileBand:
+    """The band of one file: the simulated battery energy of each sample.
+
+    Attributes
+    ----------
+    energy_wh : numpy.ndarray
+        Net battery energy of each sample [Wh], in the order drawn.
+    climate : str or None
+        The climate load its climate factor scaled: ``"measured"``, ``"model"`` or None.
+    samples : int
+        Samples drawn.
+    seed : int or None
+        The seed.
+    """
+
+    energy_wh: np.ndarray
+    climate: str | None
+    samples: int
+    seed: int | None
+
+    def percentile(self, q: float) -> float:
+        """A percentile of the sampled energies [Wh] (NaN without samples)."""
+        return float(np.percentile(self.energy_wh, q)) if self.energy_wh.size else math.nan
+
+    @property
+    def p10(self) -> float:
+        """P10 of the simulated battery energy [Wh]."""
+        return self.percentile(10.0)
+
+    @property
+    def p50(self) -> float:
+        """P50 of the simulated battery energy [Wh]."""
+        return self.percentile(50.0)
+
+    @property
+    def p90(self) -> float:
+        """P90 of the simulated battery energy [Wh]."""
+        return self.percentile(90.0)
+
+    @property
+    def width_pct(self) -> float | None:
+        """``100 (P90 - P10) / P50`` [%]; None when P50 is not positive."""
+        p50 = self.p50
+        return 100.0 * (self.p90 - self.p10) / p50 if p50 > 0.0 else None
+
+    def inside(self, measured_wh: float) -> bool:
+        """Whether ``measured_wh`` lies within P10..P90."""
+        return self.p10 <= measured_wh <= self.p90
+
+    def row(self) -> dict[str, Any]:
+        """The keys this band adds to the file's entry of ``evsim validate --json``."""
+        return {
+            "simulated_battery_energy_wh_p10": self.p10,
+            "simulated_battery_energy_wh_p50": self.p50,
+            "simulated_battery_energy_wh_p90": self.p90,
+        }
+
+
+@dataclass
+class _Case:
+    """One file's prepared run and climate load, shared by its samples."""
+
+    prep: Prepared
+    climate: str | None
+    climate_w: np.ndarray | None
+
+    def energy_wh(
+        self, x: Mapping[str, float], params: np.ndarray, out: np.ndarray, totals: np.ndarray
+    ) -> float:
+        """Net battery energy [Wh] of the run with sample ``x`` and the sample's
+        vehicle parameters ``params``."""
+        inputs = self.prep.inputs
+        k = x["climate_model_scale"] if self.climate == "model" else x["climate_measured_scale"]
+        if self.climate_w is not None and k != 1.0:
+            inputs = inputs.copy()
+            inputs["aux_extra_w"] += (k - 1.0) * self.climate_w
+        self.prep.run(out, totals, inputs=inputs, params=params)
+        return totals_energy_wh(totals[0])
+
+
+def _warn_duration(cases: Sequence[_Case], x: Mapping[str, float], samples: int, n: int) -> None:
+    """A :class:`~evsim.errors.LongRunWarning` with the expected wall time, from one
+    sample of every file timed here."""
+    t0 = time.perf_counter()
+    for c in cases:
+        out, totals = loop.allocate(c.prep.time_s.size, "summary")
+        c.energy_wh(x, perturbed_vehicle(c.prep.vehicle, x).compile().params, out, totals)
+    each_s = time.perf_counter() - t0
+    warnings.warn(
+        f"{samples:,} band samples of {len(cases)} file(s): about "
+        f"{each_s * samples / n / 60.0:,.1f} min on {n} thread(s) (more than "
+        f"{limit('warn_samples'):,} runs, EVSIM_WARN_SAMPLES; Ctrl-C stops)",
+        LongRunWarning,
+        stacklevel=3,
+    )
+
+
+def validation_band(
+    vehicle: Vehicle,
+    comparisons: Sequence[Comparison],
+    opts: RunOptions | None = None,
+    *,
+    samples: int,
+    seed: int | None = None,
+    spec: BandSpec | None = None,
+    workers: int | None = None,
+) -> list[FileBand]:
+    """The band of each compared file (module docstring), and set as its
+    :attr:`~evsim.studies.validation.Comparison.band`.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle the files were compared with.
+    comparisons : sequence of Comparison
+        The files compared (:func:`evsim.studies.validation.compare_files`).
+    opts : RunOptions, optional
+        How they were simulated.
+    samples : int
+        Samples per file, 0..``max_samples`` (:mod:`evsim.limits`); 0: no band (the
+        comparisons are left as they are, an empty list returned).
+    seed : int, optional
+        Seed of the random generator (numpy PCG64), for a reproducible band.
+    spec : BandSpec, optional
+        The distributions; default :func:`load_band_uncertainty`.
+    workers : int, optional
+        Threads running samples (default: the CPU count).
+
+    Returns
+    -------
+    list of FileBand
+        One per comparison, in order.
+    """
+    samples = check_samples(samples)
+    seed = check_seed(seed)
+    if samples == 0 or not comparisons:
+        return []
+    spec = load_band_uncertainty() if spec is None else spec
+    cases = []
+    for c in comparisons:
+        prep = prepare_trip(vehicle, c.trip, opts)
+        climate, climate_w = climate_load_w(prep)
+        cases.append(_Case(prep, climate, climate_w))
+    draws = draw_band_samples(spec, samples, seed)
+    rows = [{n: float(draws[n][i]) for n in INPUTS} for i in range(samples)]
+    n_workers = max(1, min(workers or os.cpu_count() or 1, samples))
+    if samples * len(cases) > limit("warn_samples"):
+        _warn_duration(cases, rows[0], samples, n_workers)
+
+    def _share(idx: range, stop: threading.Event) -> np.ndarray:
+        bufs = [loop.allocate(c.prep.time_s.size, "summary") for c in cases]
+        got = np.empty((len(idx), len(cases)))
+        for j, i in enumerate(idx):
+            x = rows[i]
+            params: dict[int, np.ndarray] = {}  # one compiled vehicle per vehicle of a file
+            for f, (c, (out, totals)) in enumerate(zip(cases, bufs, strict=True)):
+                check(stop)
+                key = id(c.prep.vehicle)
+                if key not in params:
+                    params[key] = perturbed_vehicle(c.prep.vehicle, x).compile().params
+                got[j, f] = c.energy_wh(x, params[key], out, totals)
+        return got
+
+    parts = run_shares(_share, samples, n_workers)
+    energy = np.empty((samples, len(cases)))
+    for k, part in enumerate(parts):
+        energy[k :: len(parts)] = part
+    bands = [
+        FileBand(energy[:, f].copy(), cases[f].climate, samples, seed) for f in range(len(cases))
+    ]
+    for c, b in zip(comparisons, bands, strict=True):
+        c.band = b
+    return bands
+
+
+def validate_with_band(
+    vehicle: Vehicle,
+    files: Iterable[str | Path],
+    opts: RunOptions | None = None,
+    phases: Sequence[int] | None = None,
+    *,
+    samples: int,
+    seed: int | None = None,
+    spec: BandSpec | None = None,
+    workers: int | None = None,
+    keep_going: bool = True,
+) -> ValidationResult:
+    """``evsim validate FILE... --samples N --seed S``: compare each file
+    (:func:`evsim.studies.validation.compare_files`) and give each one that compared
+    its band (:func:`validation_band`); a file that failed has no band.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    files : iterable of str or Path
+        The measured files.
+    opts : RunOptions, optional
+        How the files are simulated.
+    phases : sequence of int, optional
+        D3 test phases to keep.
+    samples, seed, spec, workers
+        As for :func:`validation_band` (``samples=0``: the plain validation).
+    keep_going : bool, default True
+        As for :func:`~evsim.studies.validation.compare_files`.
+
+    Returns
+    -------
+    ValidationResult
+        With ``band_samples`` and ``band_seed`` set when ``samples`` > 0.
+    """
+    samples = check_samples(samples)
+    seed = check_seed(seed)
+    spec = load_band_uncertainty() if spec is None and samples else spec
+    comps, failures = compare_files(vehicle, files, opts, phases, keep_going=keep_going)
+    validation_band(vehicle, comps, opts, samples=samples, seed=seed, spec=spec, workers=workers)
+    return ValidationResult(
+        vehicle.name,
+        comps,
+        failures=failures,
+        band_samples=samples,
+        band_seed=seed if samples else None,
+    )

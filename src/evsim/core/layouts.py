@@ -243,11 +243,21 @@ class Tables(NamedTuple):
     cell_r0_ohm: np.ndarray
     cell_r1_ohm: np.ndarray
     cell_c1_f: np.ndarray
-    thermal_grid_c: np.ndarray  # temperature grid of the thermal tables [degC], then:
-    pack_resistance_factor: np.ndarray  # cell R0, R1 over the cell table's [-]
-    pack_charge_share: np.ndarray  # charge power allowed over the voltage limit's [-]
-    pack_discharge_share: np.ndarray  # discharge power likewise [-]
-    drivetrain_drag_factor: np.ndarray  # viscous drag over the reference's (eq T6) [-]
+    #: The heat balances' tables, one row each (:data:`THERMAL_ROWS`) on a grid of
+    #: temperatures (row 0) [degC]
+    thermal: np.ndarray
+
+
+THERMAL_ROWS = (
+    "grid_c",  # the temperature grid [degC]
+    "pack_resistance_factor",  # cell R0, R1 over the cell table's [-]
+    "pack_charge_share",  # charge power allowed over the voltage limit's [-]
+    "pack_discharge_share",  # discharge power likewise [-]
+    "drivetrain_drag_factor",  # viscous drag over the reference's (eq T6) [-]
+)
+"""The rows of :attr:`Tables.thermal`, in order (one 2-D array, not five: a smaller
+tuple of tables keeps the compiled loop fast)."""
+THERMAL_GRID, PACK_RESISTANCE, PACK_CHARGE, PACK_DISCHARGE, DRIVETRAIN_DRAG = range(5)
 
 
 def record(layout: np.dtype, **values: float) -> np.ndarray:

@@ -95,6 +95,7 @@ from ..physics.transmission import (
 )
 from ..units import MPS_TO_KMH
 from .compiled import compiled
+from .layouts import DRIVETRAIN_DRAG, PACK_CHARGE, PACK_DISCHARGE, PACK_RESISTANCE, THERMAL_GRID
 from .tables import find_interval, interp1, interp_at, interp_grid
 
 CUTBACK_TRIES = 3
@@ -124,11 +125,12 @@ def pack_state(p, tb, o, st, inp) -> tuple[float, float, float]:
     the step's input factor (the measured or ambient temperature) and no derating."""
     if not (o.thermal and p.pack_thermal):
         return inp.resistance_factor, 1.0, 1.0
-    i, w = find_interval(tb.thermal_grid_c, st.pack_temp_c)
+    th = tb.thermal
+    i, w = find_interval(th[THERMAL_GRID], st.pack_temp_c)
     return (
-        interp_at(tb.pack_resistance_factor, i, w),
-        interp_at(tb.pack_charge_share, i, w),
-        interp_at(tb.pack_discharge_share, i, w),
+        interp_at(th[PACK_RESISTANCE], i, w),
+        interp_at(th[PACK_CHARGE], i, w),
+        interp_at(th[PACK_DISCHARGE], i, w),
     )
 
 
@@ -152,7 +154,8 @@ def cold_drag_n(p, tb, o, st, row) -> float:
     ``row.cold_drag_force_n``."""
     f = 0.0
     if o.thermal and p.drivetrain_thermal:
-        factor = interp1(tb.thermal_grid_c, tb.drivetrain_drag_factor, st.drivetrain_temp_c)
+        th = tb.thermal
+        factor = interp1(th[THERMAL_GRID], th[DRIVETRAIN_DRAG], st.drivetrain_temp_c)
         f = cold_running_force_n(p.drivetrain_viscous_b_n_per_mps * row.speed_mps, 1.0, factor)
     row.cold_drag_force_n = f
     return f

@@ -172,7 +172,7 @@ def _compile(v: Vehicle) -> CompiledVehicle:
         nl_loss,
         soc,
         *(np.ascontiguousarray(cell[:, j]) for j in range(cell.shape[1])),
-        *_thermal_tables(v, rt_c, rt_f),
+        np.ascontiguousarray(np.vstack(_thermal_tables(v, rt_c, rt_f))),
     )
     return CompiledVehicle(params, tables, rt_c, rt_f)
 

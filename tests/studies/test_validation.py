@@ -608,3 +608,32 @@ def test_hvac_steady_state_matches_the_cabin_heat_balance(ambient_c):
     # has died out to e^-10; 1 % for the explicit 0.4 s steps.
     tail = res.hvac_power_w[-1500:]
     assert float(np.mean(tail)) == pytest.approx(expected, rel=0.01)
+
+
+def test_phase_windows_of_a_whole_d3_test(capsys):
+    from evsim.cli import main
+    from evsim.io import read_trip
+    from evsim.studies.validation import phase_windows, simulate_trip
+
+    path = D3 / "61505044 Test Data.txt.gz"
+    trip = read_trip(path)
+    r = simulate_trip(evsim.load_vehicle(BEV), trip)
+    w = phase_windows(trip, r)
+    assert [x["phase"] for x in w] == [1, 2, 3, 4, 5, 6, 7]
+    # the phases' rows hold all but the pauses between them: 178 Wh of the 13,489 Wh
+    # measured (the 600 s soak and two short pauses), so 98-99 % of the whole
+    total = trip.measured_battery_energy_wh
+    share = sum(x["measured_battery_energy_wh"] for x in w) / total
+    assert 0.98 < share < 0.995
+    for x in w:
+        m, s_ = x["measured_battery_energy_wh"], x["simulated_battery_energy_wh"]
+        assert x["error_pct"] == pytest.approx(100.0 * (s_ - m) / m)
+    # a file without phases has none
+    import dataclasses
+
+    assert phase_windows(dataclasses.replace(trip, meta={}), r) == []
+    assert main(["validate", str(path), "--json"]) == 0
+    row = json.loads(capsys.readouterr().out)["files"][0]
+    assert len(row["phase_windows"]) == 7
+    assert main(["validate", str(path)]) == 0
+    assert "  by phase: 1 " in capsys.readouterr().out

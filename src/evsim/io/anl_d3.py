@@ -49,6 +49,7 @@ phase and cannot be chosen). Selected phases are kept in the file's order; where
 not adjacent, each following block starts one sample period (the median time step) after
 the end of the block before, so the trip's time is continuous and strictly increasing.
 ``meta["phase_spans_s"]`` gives each phase's first and last row in the file's time.
+``meta["phase_by_row"]`` gives each kept row's phase (0 between phases).
 ``meta["climate_off_s"]`` lists the soaks of a whole test (pauses of at least
 :data:`SOAK_MIN_S` between phases), in the trip's time: a simulation holds the
 climate control off there (:attr:`evsim.Cycle.climate_off`).
@@ -292,6 +293,8 @@ def parse_anl_d3(raw: bytes, src: str, *, phases: int | Iterable[int] | None = N
     meta["climate_off_s"] = (
         _soaks(t, assigned[rows], t_file) if assigned is not None and phases is None else []
     )
+    # each kept row's phase (0 between phases), for the phase windows of a validation
+    meta["phase_by_row"] = None if assigned is None else assigned[rows].astype(np.int64)
     table.keep(mask)
 
     v, n_zero = check_speed(

@@ -135,6 +135,7 @@ class Comparison:
             "wall_energy_wh": r.wall_energy_wh,
             "max_speed_error_kmh": float(np.max(np.abs(r.speed_error_kmh))),
             **({} if self.band is None else self.band.row()),
+            **({"phase_windows": w} if (w := phase_windows(t, r)) else {}),
         }
 
     @property
@@ -238,6 +239,33 @@ def load_trip(file: str | Path, phases: Sequence[int] | None = None) -> Trip:
             field="battery_power_w",
         )
     return trip
+
+
+def phase_windows(trip: Trip, result: Result) -> list[dict[str, Any]]:
+    """Measured against simulated battery energy of each test phase of a file with
+    phases (an ANL D3 test: ``meta["phase_by_row"]``), from one simulation of the whole
+    file: the energy of the phase's rows, ``[{"phase", "measured_battery_energy_wh",
+    "simulated_battery_energy_wh", "error_pct"}, ...]`` (``error_pct`` None below
+    :data:`MIN_COMPARABLE_WH` measured); empty for a file without phases."""
+    phase = trip.meta.get("phase_by_row")
+    if phase is None or trip.battery_power_w is None or len(phase) != trip.time_s.size:
+        return []
+    t = trip.time_s
+    sim_w = np.interp(t, result.time_s, result.channel("battery_power_w"))
+    out = []
+    for k in sorted({int(x) for x in np.unique(phase)} - {0}):
+        on = phase == k
+        meas = float(np.trapezoid(np.where(on, trip.battery_power_w, 0.0), t)) / J_PER_WH
+        sim = float(np.trapezoid(np.where(on, sim_w, 0.0), t)) / J_PER_WH
+        out.append(
+            {
+                "phase": k,
+                "measured_battery_energy_wh": meas,
+                "simulated_battery_energy_wh": sim,
+                "error_pct": 100.0 * (sim - meas) / meas if meas >= MIN_COMPARABLE_WH else None,
+            }
+        )
+    return out
 
 
 def load_trips(files: Iterable[str | Path], phases: Sequence[int] | None = None) -> list[Trip]:
@@ -567,6 +595,15 @@ def _table(
             f"{r['measured_battery_energy_wh']:>10.1f}"
             f"{r['simulated_battery_energy_wh']:>10.1f}{per_km}{err:>9s}{band}"
         )
+        if len(r.get("phase_windows", [])) > 1:
+            lines.append(
+                "  by phase: "
+                + ", ".join(
+                    f"{w['phase']} "
+                    + ("n/c" if w["error_pct"] is None else f"{w['error_pct']:+.1f} %")
+                    for w in r["phase_windows"]
+                )
+            )
     for c in comparisons:
         if c.not_comparable:
             lines.append(f"n/c {c.trip.name}: not comparable, {c.not_comparable}")

@@ -39,10 +39,27 @@ def _int_arg(text: str, what: str, lo: int, hi: int) -> int:
     try:
         x = int(text)
     except ValueError:
-        raise EvsimInputError("not an integer", field=what, value=text) from None
+        raise EvsimInputError(
+            f"not an integer (must be within {lo}..{hi})", field=what, value=text
+        ) from None
     if not lo <= x <= hi:
         raise EvsimInputError(f"must be within {lo}..{hi}", field=what, value=text)
     return x
+
+
+def _samples_and_seed(args: argparse.Namespace) -> tuple[int, int | None]:
+    """``--samples`` (0..the max_samples limit) and ``--seed`` (optional)."""
+    samples = _int_arg(args.samples, "--samples", 0, limit("max_samples"))
+    seed = _int_arg(args.seed, "--seed", 0, 2**63 - 1) if args.seed is not None else None
+    return samples, seed
+
+
+def _workers(args: argparse.Namespace) -> int | None:
+    """``--workers`` (a local Dask cluster's processes), refused beside ``--scheduler``."""
+    workers = None if args.workers is None else _int_arg(args.workers, "--workers", 1, 1024)
+    if workers is not None and args.scheduler:
+        raise EvsimInputError("give --workers or --scheduler, not both", field="--scheduler")
+    return workers
 
 
 def _parse_set(items: list[str]) -> dict[str, Any]:
@@ -244,10 +261,9 @@ def _cmd_validate(args: argparse.Namespace) -> int:
     phases = _parse_phases(args.phases)
     samples, seed, spec = 0, None, None
     if args.samples is not None:
-        from .studies.band import check_samples, check_seed, load_band_uncertainty
+        from .studies.band import load_band_uncertainty
 
-        samples = check_samples(args.samples, "--samples")
-        seed = check_seed(args.seed, "--seed")
+        samples, seed = _samples_and_seed(args)
         spec = load_band_uncertainty(args.uncertainty) if samples else None
     else:
         for given, flag in ((args.seed, "--seed"), (args.uncertainty, "--uncertainty")):
@@ -409,16 +425,13 @@ def _cmd_range(args: argparse.Namespace) -> int:
     from .studies.montecarlo import load_uncertainty, range_uncertainty
 
     vehicle = _vehicle_from_args(args)
-    samples = _int_arg(args.samples, "--samples", 0, limit("max_samples"))
-    seed = _int_arg(args.seed, "--seed", 0, 2**63 - 1) if args.seed is not None else None
+    samples, seed = _samples_and_seed(args)
     spread = _float_arg(args.spread_scale, "--spread-scale")
     if spread < 0.0:
         raise EvsimInputError("must be >= 0", field="--spread-scale", value=args.spread_scale)
     plot_fmt = _plot_format(args.plot, "--plot") if args.plot else ""
     targets = _check_outputs(args, (args.samples_csv, "--samples-csv"), (args.plot, "--plot"))
-    workers = None if args.workers is None else _int_arg(args.workers, "--workers", 1, 1024)
-    if workers is not None and args.scheduler:
-        raise EvsimInputError("give --workers or --scheduler, not both", field="--scheduler")
+    workers = _workers(args)
     spec = load_uncertainty(args.uncertainty).scaled(spread)
     rd = range_uncertainty(
         vehicle,
@@ -546,9 +559,7 @@ def _cmd_import_fastsim(args: argparse.Namespace) -> int:
 def _cmd_sweep(args: argparse.Namespace) -> int:
     from .studies.sweep import load_spec, run_sweep
 
-    workers = None if args.workers is None else _int_arg(args.workers, "--workers", 1, 1024)
-    if workers is not None and args.scheduler:
-        raise EvsimInputError("give --workers or --scheduler, not both", field="--scheduler")
+    workers = _workers(args)
     spec = load_spec(args.spec)
     targets = _check_outputs(args, (args.plot, "--plot"))
     plot_fmt = _plot_format(args.plot, "--plot") if args.plot else None

@@ -241,15 +241,15 @@ def build_inputs(
             rl.coastdown.reference_air_density_kgpm3 if coast else v.environment.air_density_kgpm3
         )
         inputs["rolling_factor"] = 1.0
-    o_road = options or RunOptions()
-    tyres = o_road.tyres or c.tyres or "summer"
-    surface = o_road.road or c.road or "dry"
+    o = options or RunOptions()
+    tyres = o.tyres or c.tyres or "summer"
+    surface = o.road or c.road or "dry"
     road_factor = road_rolling_factor(tyres, surface)
     inputs["rolling_factor"] *= rolling_scale * road_factor
-    if o_road.wind_mps > 0.0 and o_road.wind_deg is not None:
-        inputs["wind_mps"] = wind_along_path_mps(o_road.wind_mps, o_road.wind_deg)
-    elif o_road.wind_mps > 0.0:
-        inputs["wind_any_direction_mps"] = o_road.wind_mps
+    if o.wind_mps > 0.0 and o.wind_deg is not None:
+        inputs["wind_mps"] = wind_along_path_mps(o.wind_mps, o.wind_deg)
+    elif o.wind_mps > 0.0:
+        inputs["wind_any_direction_mps"] = o.wind_mps
 
     # The cell takes the measured battery temperature, else the ambient (there is no
     # thermal model of the pack).
@@ -282,7 +282,6 @@ def build_inputs(
 
     amb_mean = float(np.mean(amb))
     inputs["ambient_c"] = amb
-    o = options or RunOptions()
     amb0 = float(np.ravel(amb)[0])
     if o.battery_start_c is not None:
         pack0 = float(o.battery_start_c)
@@ -303,8 +302,8 @@ def build_inputs(
         "tyres": tyres,
         "road": surface,
         "road_rolling_factor": road_factor,
-        "wind_mps": float(o_road.wind_mps),
-        "wind_deg": o_road.wind_deg,
+        "wind_mps": float(o.wind_mps),
+        "wind_deg": o.wind_deg,
         "charger_efficiency": (v.charger.efficiency(amb_mean) if v.charger is not None else None),
     }
     return t, inputs, hvac_w, conditions

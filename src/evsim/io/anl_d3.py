@@ -80,7 +80,7 @@ from ._common import (
     required_column,
     trip_name,
 )
-from .trip import Trip
+from .trip import Trip, true_runs
 
 ATTRIBUTION = (
     "This data is from the Downloadable Dynamometer Database and was generated at the "
@@ -162,8 +162,7 @@ def _soaks(t: np.ndarray, phase: np.ndarray, t_file: np.ndarray) -> list[tuple[f
     first, last = in_test[0], in_test[-1]
     zero = np.zeros(phase.size, dtype=bool)
     zero[first:last] = phase[first:last] == 0
-    edges = np.diff(np.concatenate([[0], zero.astype(np.int8), [0]]))
-    for a, b in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1, strict=True):
+    for a, b in true_runs(zero):
         if t_file[b] - t_file[a] >= SOAK_MIN_S:
             out.append((float(t[a]), float(t[b])))
     return out

@@ -45,6 +45,14 @@ PARKED_MAX_POWER_W = 50.0
 PARKED_MIN_S = 60.0
 
 
+def true_runs(mask: np.ndarray) -> list[tuple[int, int]]:
+    """The runs of consecutive true values of a boolean array, as (first, last) indices,
+    both included."""
+    edges = np.diff(np.concatenate([[0], np.asarray(mask).astype(np.int8), [0]]))
+    starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1
+    return [(int(a), int(b)) for a, b in zip(starts, ends, strict=True)]
+
+
 def parked_mask(
     time_s: np.ndarray, speed_mps: np.ndarray, battery_power_w: np.ndarray | None
 ) -> np.ndarray | None:
@@ -59,10 +67,8 @@ def parked_mask(
     if battery_power_w is None:
         return None
     quiet = (speed_mps <= 0.0) & (np.abs(battery_power_w) <= PARKED_MAX_POWER_W)
-    edges = np.diff(np.concatenate([[0], quiet.astype(np.int8), [0]]))
-    starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1  # inclusive
     mask = np.zeros(time_s.size)
-    for a, b in zip(starts, ends, strict=True):
+    for a, b in true_runs(quiet):
         if time_s[b] - time_s[a] >= PARKED_MIN_S:
             mask[a : b + 1] = 1.0
     return mask if mask.any() else None

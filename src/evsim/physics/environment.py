@@ -9,11 +9,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..units import ZERO_C_K
+
 #: Specific gas constant of dry air [J/(kg K)] (ISO 2533).
 R_DRY_AIR_J_PER_KG_K = 287.05
 #: Sea-level standard pressure [Pa] (ISO 2533).
 P_SEA_LEVEL_PA = 101_325.0
-KELVIN_OFFSET = 273.15
+KELVIN_OFFSET = ZERO_C_K
 
 
 def barometric_pressure_pa(altitude_m: float | np.ndarray) -> float | np.ndarray:

@@ -72,6 +72,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from ..units import ZERO_C_K
+
 
 @njit(cache=True)
 def cabin_heat_loss_w(cabin_c: float, ambient_c: float, ua_w_per_k: float) -> float:
@@ -261,18 +263,21 @@ def solar_gain_w(irradiance_w_per_m2: float, glazing_area_m2: float, transmittan
 
 
 @njit(cache=True)
+def humidity_ratio(
+    temperature_c: float, relative_humidity: float, pressure_pa: float = P_ATM_PA
+) -> float:
+    """Humidity ratio of air at a temperature and relative humidity, eq H12 [kg water /
+    kg dry air]: ``0.622 p_w / (p - p_w)``, ``p_w`` the relative humidity times the
+    saturation pressure by the Magnus formula (Alduchov & Eskridge 1996: ``p_sat =
+    610.94 exp(17.625 T / (T + 243.04))`` Pa)."""
+    p_w = relative_humidity * 610.94 * np.exp(17.625 * temperature_c / (temperature_c + 243.04))
+    return 0.622 * p_w / (pressure_pa - p_w)
+
+
+@njit(cache=True)
 def saturation_humidity_ratio(temperature_c: float, pressure_pa: float = P_ATM_PA) -> float:
-    """Humidity ratio of saturated air, eq H12 [kg water / kg dry air] (Magnus formula,
-    Alduchov & Eskridge 1996: ``p_sat = 610.94 exp(17.625 T / (T + 243.04))`` Pa)."""
-    p_sat = 610.94 * np.exp(17.625 * temperature_c / (temperature_c + 243.04))
-    return 0.622 * p_sat / (pressure_pa - p_sat)
-
-
-def humidity_ratio(temperature_c: float, relative_humidity: float) -> float:
-    """Humidity ratio of air at a temperature and relative humidity [kg/kg] (eq H12)."""
-    p_sat = 610.94 * np.exp(17.625 * temperature_c / (temperature_c + 243.04))
-    p_w = relative_humidity * p_sat
-    return float(0.622 * p_w / (P_ATM_PA - p_w))
+    """Humidity ratio of saturated air, eq H12 [kg/kg]."""
+    return humidity_ratio(temperature_c, 1.0, pressure_pa)
 
 
 @njit(cache=True)
@@ -294,7 +299,7 @@ def cooling_cop(
     """The air conditioner's COP, eq H13 [-]: a share of the Carnot COP between the
     evaporator and the condenser (at least 1)."""
     lift = max(ambient_c + condenser_approach_k - evaporator_c, 5.0)
-    return max(second_law_efficiency * (evaporator_c + 273.15) / lift, 1.0)
+    return max(second_law_efficiency * (evaporator_c + ZERO_C_K) / lift, 1.0)
 
 
 @njit(cache=True)

@@ -67,8 +67,6 @@ from ..units import ZERO_C_K
 #: Temperatures of the compiled thermal tables [degC]: every 1 K (linear interpolation
 #: between them is within 0.1 % of the laws above).
 THERMAL_GRID_C = np.arange(-60.0, 150.5, 1.0)
-#: 0 degC in kelvin, for the entropic heat (eq T3).
-KELVIN = ZERO_C_K
 
 
 @njit(cache=True)
@@ -131,7 +129,9 @@ def reversible_heat_w(
         Cells in series (each string's cells carry the pack current over the strings;
         the heat of all of them is the pack current times the series count).
     """
-    return -pack_current_a * (temperature_c + KELVIN) * entropic_coefficient_v_per_k * cells_series
+    return (
+        -pack_current_a * (temperature_c + ZERO_C_K) * entropic_coefficient_v_per_k * cells_series
+    )
 
 
 @njit(cache=True)

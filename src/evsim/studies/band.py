@@ -48,16 +48,15 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, ValidationError
+from pydantic import BaseModel, ConfigDict
 
 from ..core import loop
-from ..errors import EvsimInputError, LongRunWarning
+from ..errors import LongRunWarning
 from ..limits import limit
 from ..results import totals_energy_wh
 from ..simulation import Prepared, RunOptions
 from ..vehicle.schema import Vehicle
-from ..yamlfile import load_yaml
-from .montecarlo import Distribution
+from .montecarlo import Distribution, check_samples, check_seed, load_distributions
 from .threads import check, run_shares
 from .validation import Comparison, ValidationResult, compare_files, prepare_trip
 
@@ -122,85 +121,7 @@ def load_band_uncertainty(path: str | Path | None = None) -> BandSpec:
     EvsimInputError
         The file does not read, names an unknown input or holds a bad distribution.
     """
-    base = load_yaml(default_band_uncertainty_path())
-    if path is not None:
-        p = Path(path)
-        user = load_yaml(p)
-        if not isinstance(user, Mapping) or not user:
-            raise EvsimInputError(
-                "expected a mapping of input names to distributions",
-                source=str(p),
-                field="--uncertainty",
-            )
-        for k, val in user.items():
-            if k not in INPUTS:
-                raise EvsimInputError(
-                    f"unknown input (expected one of {', '.join(INPUTS)})",
-                    source=str(p),
-                    field=str(k),
-                )
-            base[k] = val
-    try:
-        return BandSpec(**base)
-    except ValidationError as exc:
-        err = exc.errors()[0]
-        where = ".".join(str(x) for x in err["loc"])
-        raise EvsimInputError(
-            err["msg"],
-            source=str(path or default_band_uncertainty_path()),
-            field=where,
-            value=err.get("input"),
-        ) from None
-
-
-def check_samples(value: Any, field: str = "samples") -> int:
-    """``value`` as a sample count within ``0..max_samples`` (:mod:`evsim.limits`): an
-    int, or the text of one (a command-line argument).
-
-    Raises
-    ------
-    EvsimInputError
-        Not a whole number, negative or above the limit; names ``field``.
-    """
-    most = limit("max_samples")
-    n: int | None = None
-    if isinstance(value, str):
-        try:
-            n = int(value.strip())
-        except ValueError:
-            n = None
-    elif isinstance(value, int) and not isinstance(value, bool):
-        n = value
-    if n is None or not 0 <= n <= most:
-        raise EvsimInputError(
-            f"must be a whole number in 0..{most:,} (limit max_samples, EVSIM_MAX_SAMPLES)",
-            field=field,
-            value=value,
-        )
-    return n
-
-
-def check_seed(value: Any, field: str = "seed") -> int | None:
-    """``value`` as a seed (None, or a whole number in 0..2**63-1; an int or its text).
-
-    Raises
-    ------
-    EvsimInputError
-        Not a whole number in range; names ``field``.
-    """
-    if value is None:
-        return None
-    n: int | None = None
-    if isinstance(value, str):
-        try:
-            n = int(value.strip())
-        except ValueError:
-            n = None
-    elif isinstance(value, int) and not isinstance(value, bool):
-        n = value
-    if n is None or not 0 <= n < 2**63:
-        raise EvsimInputError("must be a whole number in 0..2**63-1", field=field, value=value)
-    return n
+    return load_distributions(BandSpec, INPUTS, default_band_uncertainty_path(), path)
 
 
 def draw_band_samples(spec: BandSpec, samples: int, seed: int | None) -> dict[str, np.ndarray]:

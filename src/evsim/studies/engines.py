@@ -32,6 +32,30 @@ Task = Callable[..., Any]
 #: Batches handed out ahead per worker thread: enough that no worker waits, few enough
 #: that an interrupt leaves little queued and the results do not pile up in memory.
 AHEAD_PER_WORKER = 2
+
+
+def uses_dask(workers: int | None, scheduler: str | None) -> bool:
+    """Check an engine choice: ``workers`` (a local Dask cluster of that many processes)
+    or ``scheduler`` (an existing cluster's address), not both; None for both means
+    threads. Returns whether the choice is Dask.
+
+    Raises
+    ------
+    EvsimInputError
+        Both given, a worker count that is not a whole number >= 1, or an address Dask
+        cannot use.
+    """
+    if workers is not None and scheduler is not None:
+        raise EvsimInputError("give workers or a scheduler, not both", field="--scheduler")
+    if workers is not None and (
+        isinstance(workers, bool) or not isinstance(workers, int) or workers < 1
+    ):
+        raise EvsimInputError("must be a whole number >= 1", field="--workers", value=workers)
+    if scheduler is not None:
+        check_address(scheduler)
+    return workers is not None or scheduler is not None
+
+
 #: What a failed Dask batch's message says of what is kept, by default.
 RESUME_HINT = "the batches finished are kept: the same command again resumes"
 

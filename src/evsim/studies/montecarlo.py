@@ -33,7 +33,7 @@ import threading
 import time
 import uuid
 import warnings
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -60,7 +60,7 @@ from .depletion import (
     range_lines,
     range_to_depletion,
 )
-from .engines import DaskEngine, cached, check_address
+from .engines import DaskEngine, cached, uses_dask
 from .threads import check, run_shares
 
 if TYPE_CHECKING:
@@ -195,9 +195,21 @@ def default_uncertainty_path() -> Path:
     return Path(str(resources.files("evsim") / "data" / "uncertainty" / "range-default.yaml"))
 
 
-def load_uncertainty(path: str | Path | None = None) -> UncertaintySpec:
-    """The default distributions, with the entries of ``path`` (YAML) replacing theirs."""
-    base = load_yaml(default_uncertainty_path())
+def load_distributions(
+    model: type[BaseModel],
+    inputs: Sequence[str],
+    default_path: Path,
+    path: str | Path | None = None,
+) -> Any:
+    """The distributions of ``default_path`` (YAML), with the entries of ``path``
+    replacing theirs, validated as ``model`` (whose fields are ``inputs``).
+
+    Raises
+    ------
+    EvsimInputError
+        A file that does not read, an unknown input, a bad distribution.
+    """
+    base = load_yaml(default_path)
     if path is not None:
         p = Path(path)
         user = load_yaml(p)
@@ -208,24 +220,64 @@ def load_uncertainty(path: str | Path | None = None) -> UncertaintySpec:
                 field="--uncertainty",
             )
         for k, val in user.items():
-            if k not in INPUTS:
+            if k not in inputs:
                 raise EvsimInputError(
-                    f"unknown input (expected one of {', '.join(INPUTS)})",
+                    f"unknown input (expected one of {', '.join(inputs)})",
                     source=str(p),
                     field=str(k),
                 )
             base[k] = val
     try:
-        return UncertaintySpec(**base)
+        return model(**base)
     except ValidationError as exc:
         err = exc.errors()[0]
         where = ".".join(str(x) for x in err["loc"])
         raise EvsimInputError(
             err["msg"],
-            source=str(path or default_uncertainty_path()),
+            source=str(path or default_path),
             field=where,
             value=err.get("input"),
         ) from None
+
+
+def load_uncertainty(path: str | Path | None = None) -> UncertaintySpec:
+    """The default distributions, with the entries of ``path`` (YAML) replacing theirs."""
+    return load_distributions(UncertaintySpec, tuple(INPUTS), default_uncertainty_path(), path)
+
+
+def check_samples(samples: Any, field: str = "samples") -> int:
+    """``samples`` as a Monte Carlo sample count: a whole number within
+    ``0..max_samples`` (:mod:`evsim.limits`).
+
+    Raises
+    ------
+    EvsimInputError
+        Anything else; names ``field``.
+    """
+    most = limit("max_samples")
+    if isinstance(samples, bool) or not (isinstance(samples, int) and 0 <= samples <= most):
+        raise EvsimInputError(
+            f"must be a whole number in 0..{most:,} (limit max_samples, EVSIM_MAX_SAMPLES)",
+            field=field,
+            value=samples,
+        )
+    return samples
+
+
+def check_seed(seed: Any, field: str = "seed") -> int | None:
+    """``seed`` as a seed of the random generator: None, or a whole number in
+    0..2**63-1.
+
+    Raises
+    ------
+    EvsimInputError
+        Anything else; names ``field``.
+    """
+    if seed is not None and (
+        isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**63
+    ):
+        raise EvsimInputError("must be a whole number in 0..2**63-1", field=field, value=seed)
+    return seed
 
 
 def style_speed_mps(
@@ -672,21 +724,8 @@ def range_uncertainty(
         here, so a seed gives the same band on any engine.
     """
     t0 = time.perf_counter()
-    most = limit("max_samples")
-    if isinstance(samples, bool) or not (isinstance(samples, int) and 0 <= samples <= most):
-        raise EvsimInputError(
-            f"must be a whole number in 0..{most:,} (limit max_samples, EVSIM_MAX_SAMPLES)",
-            field="samples",
-            value=samples,
-        )
-    if dask_workers is not None and scheduler is not None:
-        raise EvsimInputError("give dask_workers or a scheduler, not both", field="--scheduler")
-    if dask_workers is not None and (
-        isinstance(dask_workers, bool) or not isinstance(dask_workers, int) or dask_workers < 1
-    ):
-        raise EvsimInputError("must be a whole number >= 1", field="--workers", value=dask_workers)
-    if scheduler is not None:
-        check_address(scheduler)
+    check_samples(samples)
+    dask = uses_dask(dask_workers, scheduler)
     o = run_options(options or RunOptions(dt_s=RANGE_DT_S), **changes)
     v = load_vehicle(vehicle) if not isinstance(vehicle, Vehicle) else vehicle
     spec = load_uncertainty() if spec is None else spec
@@ -711,7 +750,7 @@ def range_uncertainty(
     if samples > limit("warn_samples"):
         _warn_duration(sc, rows[0], samples, n_workers)
 
-    if dask_workers is not None or scheduler is not None:
+    if dask:
         results, n_dask = _samples_on_dask(
             dask_workers, scheduler, v, one, o.replace(soc_start=det.soc_start), smin, reps, rows
         )

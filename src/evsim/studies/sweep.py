@@ -58,7 +58,7 @@ from typing import TYPE_CHECKING, Any
 
 from ..errors import EvsimInputError, one_line
 from ..protocol import PlotPath, finish_plot, json_ready, open_plot
-from .engines import DaskEngine, ThreadEngine, cached, check_address
+from .engines import DaskEngine, ThreadEngine, cached, uses_dask
 from .threads import check
 
 if TYPE_CHECKING:
@@ -1049,15 +1049,7 @@ def run_sweep(
         spec = load_spec(spec)
     elif isinstance(spec, dict):
         spec = parse_spec(spec)
-    if workers is not None and scheduler is not None:
-        raise EvsimInputError("give workers or a scheduler, not both", field="--scheduler")
-    if workers is not None and (
-        isinstance(workers, bool) or not isinstance(workers, int) or workers < 1
-    ):
-        raise EvsimInputError("must be a whole number >= 1", field="--workers", value=workers)
-    if scheduler is not None:
-        check_address(scheduler)
-    dask = workers is not None or scheduler is not None
+    dask = uses_dask(workers, scheduler)
     schema = _schema(spec, _probe(spec))
     folder = Path(out) if out is not None else None
     manifest = _manifest(spec, schema)

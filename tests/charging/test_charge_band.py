@@ -41,7 +41,8 @@ def test_charger_loss_scale_by_hand(i3):
     # curve's last two points, (6290 W grid, 0.8920) and (7030 W, 0.8938), i.e. DC 5610.68
     # and 6283.414 W with losses 679.32 and 746.586 W, slope m = 0.099990; solving
     # dc + 2 (679.32 + m (dc - 5610.68)) = 7400 gives dc = 7163.38 / (1 + 2 m) = 5969.6 W,
-    # less the 250 W base load (60 equal steps, the slope to 5 digits: rel 1e-5)
+    # all of it into the battery: the curve holds the car's own draw (60 equal steps,
+    # the slope to 5 digits: rel 1e-5)
     r = charge(
         i3,
         ChargeOptions(
@@ -51,4 +52,4 @@ def test_charger_loss_scale_by_hand(i3):
     m = (746.586 - 679.32) / (6283.414 - 5610.68)
     dc_w = (7400 - 2 * 679.32 + 2 * m * 5610.68) / (1 + 2 * m)
     assert dc_w == pytest.approx(5969.6, abs=0.1)
-    assert r["battery_energy_in_wh"] == pytest.approx((dc_w - 250) * 600 / 3600, rel=1e-5)
+    assert r["battery_energy_in_wh"] == pytest.approx(dc_w * 600 / 3600, rel=1e-5)

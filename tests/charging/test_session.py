@@ -231,16 +231,30 @@ def test_cli_charge_bad_input(run_cli, one_line_error, args, needles):
 
 
 def test_charger_curve_by_hand(i3):
-    # the i3's curve ends at 7030 W grid with 0.8938, held beyond: at 7.4 kW and the
-    # curve's reference 23 degC the battery gets 7400 x 0.8938 - 250 W = 6364.12 W
-    # (600 equal steps: rel 1e-9)
+    # the i3's curve ends at 7030 W grid with 0.8938, held beyond; the curve was measured
+    # on whole cars, so it holds the car's own draw (charger.curve_includes_base_load):
+    # at 7.4 kW and the curve's reference 23 degC the battery gets 7400 x 0.8938 =
+    # 6614.12 W (600 equal steps: rel 1e-9)
     r = charge(i3, ChargeOptions(soc_from=0.4, duration_s=600, ac_kw=7.4, ambient_c=23))
-    assert r["battery_energy_in_wh"] == pytest.approx(6364.12 * 600 / 3600, rel=1e-9)
+    assert r["battery_energy_in_wh"] == pytest.approx(6614.12 * 600 / 3600, rel=1e-9)
+    assert r["losses_wh"]["base_load"] == 0.0
     # 10 K colder at 0.2 %/K the loss is 0.98 times as large: the DC side takes
     # 7400 / (1 + 0.98 x (1/0.8938 - 1)) = 6628.18 W; bisection to 1e-12 W: rel 1e-6
     cold = charge(i3, ChargeOptions(soc_from=0.4, duration_s=600, ac_kw=7.4, ambient_c=13))
     dc_w = 7400 / (1 + 0.98 * (1 / 0.8938 - 1))
-    assert cold["battery_energy_in_wh"] == pytest.approx((dc_w - 250) * 600 / 3600, rel=1e-6)
+    assert cold["battery_energy_in_wh"] == pytest.approx(dc_w * 600 / 3600, rel=1e-6)
+
+
+def test_a_curve_of_the_charger_alone_adds_the_base_load(i3):
+    # the same supply with a curve measured at the charger's output: the car's 250 W
+    # (charging.base_load_w) come out of the 6614.12 W, 600 s of it is 41.667 Wh
+    alone = i3.with_overrides({"charger.curve_includes_base_load": False})
+    r = charge(alone, ChargeOptions(soc_from=0.4, duration_s=600, ac_kw=7.4, ambient_c=23))
+    assert r["battery_energy_in_wh"] == pytest.approx((6614.12 - 250.0) * 600 / 3600, rel=1e-9)
+    assert r["losses_wh"]["base_load"] == pytest.approx(250.0 * 600 / 3600, rel=1e-9)
+    # a DC station has no such curve: the base load is drawn there whatever the flag
+    dc = charge(i3, ChargeOptions(soc_from=0.4, duration_s=600, dc_kw=50.0, ambient_c=23))
+    assert dc["losses_wh"]["base_load"] == pytest.approx(250.0 * 600 / 3600, rel=1e-9)
 
 
 def test_preset_charger_curve_is_the_generic_curve_at_its_rating(i3):

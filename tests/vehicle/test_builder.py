@@ -120,10 +120,22 @@ def test_every_built_value_says_where_it_came_from():
         "battery.cells_series",
         "battery.cell_capacity_ah",
         "regen.max_power_at_wheels_w",
-        "charger.efficiency_by_ambient_c",
+        "charger.efficiency_by_grid_power_w",
+        "charger.curve_includes_base_load",
         "auxiliaries.base_load_w",
     ):
         assert v.sources.get(key), key
+
+
+def test_a_built_car_takes_the_reference_curve_not_its_measured_recharges():
+    # the i3's recharge ratios are a measurement of the i3: a built car gets the
+    # charger curve and a session finds its recharge; one measured ratio of its own
+    # (spec.charger_efficiency) is used as given
+    v = build_vehicle(I3_ROW, name="i3-from-row")
+    assert v.charger is not None and not v.charger.measured
+    assert v.charger.efficiency_by_grid_power_w
+    own = build_vehicle({**I3_ROW, "charger_efficiency": 0.85}, name="i3-own-ratio")
+    assert own.charger is not None and own.charger.efficiency(10.0) == 0.85
 
 
 def test_a_curb_mass_gives_the_test_weight_by_the_300_lb_rule():

@@ -116,6 +116,7 @@ def _charger_loss_table(vehicle: Vehicle, ambient_c: float) -> tuple[np.ndarray,
     assert ch is not None
     if not ch.efficiency_by_grid_power_w:
         eta = ch.efficiency(ambient_c)
+        assert eta is not None  # the schema asks for a curve or measured ratios
         dc = np.array([0.0, MAX_SUPPLY_W])
         return dc, dc * (1.0 / eta - 1.0)
     grid = np.array([p for p, _ in ch.efficiency_by_grid_power_w], dtype=np.float64)
@@ -255,7 +256,7 @@ def prepare(vehicle: Vehicle, opts: ChargeOptions) -> Prepared:
             else p["coulombic_efficiency"]
         ),
         cutoff_current_a=(charging.cutoff_c_rate if charging else 0.05) * p["cell_capacity_ah"],
-        base_load_w=max(_base_load_w(vehicle) + opts.base_load_extra_w, 0.0),
+        base_load_w=max(_base_load_w(vehicle, kind) + opts.base_load_extra_w, 0.0),
         heater_w=heater_w,
         heater_on_below_c=on_c,
         heater_off_above_c=off_c,
@@ -303,8 +304,18 @@ def _check_steps(duration_s: float, opts: ChargeOptions) -> None:
         )
 
 
-def _base_load_w(vehicle: Vehicle) -> float:
-    """The car's draw while plugged in: ``charging.base_load_w``, else the base load."""
+def _base_load_w(vehicle: Vehicle, kind: str) -> float:
+    """The car's draw while plugged in: ``charging.base_load_w``, else the base load;
+    none on AC where the charger's curve was measured on the whole car and so holds it
+    (``charger.curve_includes_base_load``)."""
+    oc = vehicle.charger
+    if (
+        kind == "ac"
+        and oc is not None
+        and oc.efficiency_by_grid_power_w
+        and oc.curve_includes_base_load
+    ):
+        return 0.0
     ch = vehicle.charging
     if ch is not None and ch.base_load_w is not None:
         return ch.base_load_w

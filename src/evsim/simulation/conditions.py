@@ -98,7 +98,8 @@ class Conditions:
     road_rolling_factor: float
     wind_mps: float
     wind_deg: float | None
-    #: The charger's efficiency at the mean ambient (None: no charger in the vehicle).
+    #: The car's measured recharge ratio at the mean ambient (None: no charger, or none
+    #: measured: a charging session finds the wall energy, :mod:`evsim.charging.recharge`).
     charger_efficiency: float | None
 
     @property

@@ -126,6 +126,31 @@ class RangeResult(Reportable):
         return 100.0 * (self.used_energy_wh + self.remaining_energy_wh - u) / u
 
     @cached_property
+    def recharge_session(self) -> dict[str, Any] | None:
+        """The Level 2 session that puts back what the run drew, from its end SoC to its
+        start (:func:`evsim.charging.recharge.recharge_session`), as ``wall_energy_wh``,
+        ``ratio`` (DC drawn over it), ``supply_kw``, ``duration_s``,
+        ``battery_energy_in_wh`` and ``losses_wh`` by part; also where the wall energy
+        comes from the car's measured ratios, to set the physics beside them. None for
+        a car without an on-board charger curve."""
+        from ..charging.recharge import Recharge, recharge_session
+
+        res = self.result
+        rc = res.recharge
+        session = rc.session if rc is not None and rc.source == "session" else None
+        if session is None:
+            c = res.conditions
+            ambient = res.vehicle.environment.ambient_c if c.ambient_c is None else c.ambient_c
+            pack = res.thermal_summary["pack_temp_end_c"]
+            session = recharge_session(res.vehicle, self.soc_end, self.soc_start, ambient, pack)
+        if session is None:
+            return None
+        wall = float(session.figures["wall_energy_wh"])
+        e = res.battery_energy_wh
+        ratio = e / wall if e > 0.0 and wall > 0.0 else None
+        return Recharge("session", wall, ratio, session).summary
+
+    @cached_property
     def summary(self) -> dict[str, Any]:
         """The figures of ``evsim range``'s point estimate (computed once), JSON-ready."""
         s = self.result.summary
@@ -155,6 +180,8 @@ class RangeResult(Reportable):
                 "charger_efficiency": s["charger_efficiency"],
                 "wall_energy_wh": wall,
                 "wall_wh_per_km": wall / d if wall is not None and d > 0 else None,
+                "recharge_source": s["recharge_source"],
+                "recharge_session": self.recharge_session,
                 "ambient_c": s["ambient_c"],
                 "aux_devices": s["aux_devices"],
                 "aux_extra_power_w": s["aux_extra_power_w"],

@@ -6,6 +6,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -20,6 +21,7 @@ if TYPE_CHECKING:
     import pandas as pd
     from matplotlib.figure import Figure
 
+    from ..charging.recharge import Recharge
     from ..cycles import Cycle
     from ..vehicle.schema import Vehicle
     from .conditions import Conditions
@@ -159,16 +161,34 @@ class Result(Reportable):
             return 0.0
         return float(np.sum(self.hvac_power_w[:-1]) * self.dt_s / J_PER_WH)
 
+    @cached_property
+    def recharge(self) -> Recharge | None:
+        """The recharge that puts back what the run drew (:mod:`evsim.charging.recharge`):
+        the car's measured recharge ratio at the run's ambient, else a Level 2 session
+        from the end SoC back to the start; None if the vehicle has no charger."""
+        from ..charging.recharge import recharge_after
+
+        c = self.conditions
+        ambient = self.vehicle.environment.ambient_c if c.ambient_c is None else c.ambient_c
+        pack = self.thermal_summary["pack_temp_end_c"]
+        return recharge_after(
+            self.vehicle, self.battery_energy_wh, self.soc_end, self.soc_start, ambient, pack
+        )
+
     @property
     def wall_energy_wh(self) -> float | None:
-        """AC energy from the wall to recharge what the battery gave [W h].
+        """AC energy from the wall to recharge what the battery gave [W h] (:attr:`recharge`).
 
         None if the vehicle has no charger data.
         """
-        from ..physics.charger import wall_energy_wh
+        r = self.recharge
+        return None if r is None else r.wall_energy_wh
 
-        eta = self.conditions.charger_efficiency
-        return None if eta is None else wall_energy_wh(self.battery_energy_wh, eta)
+    @property
+    def charger_efficiency(self) -> float | None:
+        """DC energy drawn over the wall energy of its recharge [-] (:attr:`recharge`)."""
+        r = self.recharge
+        return None if r is None else r.ratio
 
     @property
     def breakdown_wh(self) -> dict[str, float]:
@@ -229,8 +249,9 @@ class Result(Reportable):
                 "ambient_c": self.conditions.ambient_c,
                 "cabin_setpoint_c": self.conditions.cabin_setpoint_c,
                 "hvac_energy_wh": self.hvac_energy_wh,
-                "charger_efficiency": self.conditions.charger_efficiency,
+                "charger_efficiency": self.charger_efficiency,
                 "wall_energy_wh": self.wall_energy_wh,
+                "recharge_source": None if self.recharge is None else self.recharge.source,
                 "soc_start": self.soc_start,
                 "soc_end": self.soc_end,
                 "max_speed_error_kmh": max(err_max, -err_min),
@@ -298,10 +319,13 @@ class Result(Reportable):
                 f"{s['cabin_setpoint_c']:g} degC)"
             )
         if s["wall_energy_wh"] is not None:
-            lines.append(
-                f"  from the wall       {s['wall_energy_wh']:10.1f} Wh  (charger "
-                f"{s['charger_efficiency']:.3f})"
+            ratio = s["charger_efficiency"]
+            how = (
+                "nothing to put back"
+                if ratio is None
+                else f"recharge {ratio:.3f}, {s['recharge_source']}"
             )
+            lines.append(f"  from the wall       {s['wall_energy_wh']:10.1f} Wh  ({how})")
         lines.append(f"  SoC                 {s['soc_start']:.4f} -> {s['soc_end']:.4f}")
         lines.append(f"  max speed error     {s['max_speed_error_kmh']:10.2f} km/h")
         if s["trace_short_km"] > TRACE_SHORT_REPORT_KM:

@@ -293,8 +293,9 @@ class BevSpec(BaseModel):
     torque_split: Literal["fixed", "primary", "min_loss"] = "min_loss"
     #: Always-on load drawn from the HV battery (12 V system, control units, pumps) [W].
     aux_base_load_w: Annotated[float, Field(ge=0.0, le=5000.0)] = 250.0
-    #: Charger efficiency (DC into the battery over AC from the wall) at 22 degC; None:
-    #: the reference car's curve against ambient.
+    #: This car's measured recharge ratio (DC energy a drive drew over the AC wall
+    #: energy of its recharge) at 22 degC; None: a charging session through the
+    #: reference car's charger curve finds it.
     charger_efficiency: Annotated[float, Field(gt=0.5, le=1.0)] | None = None
     #: The cabin heater: a resistive (PTC) heater or a heat pump.
     cabin_heater: Literal["ptc", "heat_pump"] = "ptc"
@@ -778,6 +779,31 @@ def _battery_thermal(
     return out
 
 
+def _charging(
+    thermal: dict[str, Any],
+    ref_car: dict[str, Any],
+    ref_src: dict[str, str],
+    ref_name: str,
+    src: dict[str, str],
+) -> dict[str, Any]:
+    """What a built car does while plugged in, from the reference car: its pack heater
+    (scaled by the pack's heat capacity, the same warm-up), thermostat and CV cut-off;
+    not the reference's DC curve, which is that car's own."""
+    ref = ref_car.get("charging") or {}
+    if not ref:
+        return {}
+    k = thermal["heat_capacity_j_per_k"] / ref_car["battery_thermal"]["heat_capacity_j_per_k"]
+    out = {key: ref[key] for key in ("heater_on_below_c", "heater_off_above_c", "cutoff_c_rate")}
+    out["heater_w"] = round(ref["heater_w"] * k, 1)
+    for key in out:
+        src[f"charging.{key}"] = f"as {ref_name}: {ref_src.get(f'charging.{key}', '')}"
+    src["charging.heater_w"] = (
+        f"evsim builder: the reference car's pack heater while plugged in ({ref['heater_w']:g} W) "
+        f"x this pack's heat capacity / the reference's ({k:.3f}), the same warm-up"
+    )
+    return out
+
+
 def _drivetrain_thermal(
     test_mass_kg: float, reference: dict[str, Any], src: dict[str, str]
 ) -> dict[str, Any]:
@@ -838,8 +864,8 @@ def _from_reference(
     spec: BevSpec, reference: Vehicle, out: dict[str, Any], src: dict[str, str]
 ) -> None:
     """The climate-control model, the heat balances, the auxiliary devices and the
-    charger curve of the reference car, scaled to this car (the charger:
-    ``spec.charger_efficiency`` when given)."""
+    charger curve of the reference car, scaled to this car (the charger: one measured
+    recharge ratio, ``spec.charger_efficiency``, when given)."""
     ref_car, ref_src = reference.model_dump(), dict(reference.sources)
     for key in ("devices_w", "case2"):
         out["auxiliaries"][key] = ref_car["auxiliaries"][key]
@@ -856,13 +882,23 @@ def _from_reference(
     if "coastdown" in out["road_load"]:
         # the viscous drag is a part of a coast-down's B term (the running gear's)
         out["drivetrain_thermal"] = _drivetrain_thermal(test, ref_car["drivetrain_thermal"], src)
-    key = "charger.efficiency_by_ambient_c"
+    out["charging"] = _charging(out["battery_thermal"], ref_car, ref_src, reference.name, src)
     if spec.charger_efficiency is not None:
         out["charger"] = {"efficiency_by_ambient_c": [[22.0, spec.charger_efficiency]]}
-        src[key] = "spec.charger_efficiency"
+        src["charger.efficiency_by_ambient_c"] = "spec.charger_efficiency"
     else:
-        out["charger"] = ref_car["charger"]
-        src[key] = f"as {reference.name}: {ref_src.get(key, '')}"
+        # the reference car's charger curve, not its measured recharges (those are of
+        # that car): a charging session finds this car's (evsim.charging.recharge)
+        out["charger"] = {
+            k: v for k, v in ref_car["charger"].items() if k != "efficiency_by_ambient_c"
+        }
+        src.update(
+            {
+                k: f"as {reference.name}: {v}"
+                for k, v in ref_src.items()
+                if k.startswith("charger.") and k != "charger.efficiency_by_ambient_c"
+            }
+        )
 
 
 def _transmission(spec: BevSpec, gear: float, src: dict[str, str]) -> dict[str, Any]:

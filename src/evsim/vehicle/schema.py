@@ -365,13 +365,21 @@ def _check_increasing(table: list[tuple[float, float]], name: str, what: str, le
 
 
 class Charger(_Section):
-    """On-board (AC) charger: its efficiency against ambient, and against grid power."""
+    """On-board (AC) charger: its efficiency against grid power, and this car's measured
+    recharge ratios against ambient where they are known.
 
-    #: ``[[ambient_c, efficiency], ...]``, ambient strictly increasing (a pair may be a
-    #: YAML list: Strict(False) on the pair only, its numbers stay strict).
+    How a run's wall energy is found (:mod:`evsim.charging.recharge`): from the measured
+    ratios (``efficiency_by_ambient_c``) when the file gives them, else from a Level 2
+    charging session that puts back what the run drew (``efficiency_by_grid_power_w``).
+    """
+
+    #: ``[[ambient_c, ratio], ...]``, ambient strictly increasing (a pair may be a YAML
+    #: list: Strict(False) on the pair only, its numbers stay strict): this car's
+    #: measured recharges, the DC energy a drive drew over the AC wall energy that put
+    #: it back; empty: a charging session finds the wall energy.
     efficiency_by_ambient_c: list[
         Annotated[tuple[Annotated[float, Field(ge=-60.0, le=70.0)], Fraction], Strict(False)]
-    ]
+    ] = []
     #: Largest grid-side power of the on-board charger [W] (None: no AC limit of its own).
     max_power_w: Annotated[float, Field(gt=0.0, le=1e6)] | None = None
     #: ``[[grid_power_w, efficiency], ...]``: battery-side over grid-side power of the
@@ -383,12 +391,22 @@ class Charger(_Section):
     loss_temperature_coefficient_per_k: Annotated[float, Field(ge=-0.05, le=0.05)] = 0.0
     #: Ambient temperature the efficiency curve was measured at [degC].
     reference_temperature_c: Annotated[float, Field(ge=-40.0, le=60.0)] = 23.0
+    #: Whether the curve's loss holds the car's own draw while it charges (a curve
+    #: measured from the grid to the battery terminals of a whole car): then an AC
+    #: session adds no ``charging.base_load_w`` on top of it.
+    curve_includes_base_load: bool = False
 
     @model_validator(mode="after")
     def _sorted(self) -> Charger:
-        _check_increasing(
-            self.efficiency_by_ambient_c, "charger.efficiency_by_ambient_c", "ambient", 1
-        )
+        if not self.efficiency_by_ambient_c and not self.efficiency_by_grid_power_w:
+            raise ValueError(
+                "give efficiency_by_grid_power_w (the charger's curve) or "
+                "efficiency_by_ambient_c (measured recharge ratios)"
+            )
+        if self.efficiency_by_ambient_c:
+            _check_increasing(
+                self.efficiency_by_ambient_c, "charger.efficiency_by_ambient_c", "ambient", 1
+            )
         if self.efficiency_by_grid_power_w:
             _check_increasing(
                 self.efficiency_by_grid_power_w,
@@ -398,10 +416,18 @@ class Charger(_Section):
             )
         return self
 
-    def efficiency(self, ambient_c: float) -> float:
-        """Battery-to-wall efficiency at an ambient temperature [-]."""
+    @property
+    def measured(self) -> bool:
+        """Whether the file gives this car's measured recharge ratios."""
+        return bool(self.efficiency_by_ambient_c)
+
+    def efficiency(self, ambient_c: float) -> float | None:
+        """The measured battery-to-wall ratio at an ambient temperature [-] (None: none
+        measured, a charging session finds it)."""
         from ..physics.charger import charger_efficiency  # physics loads numba: on use
 
+        if not self.efficiency_by_ambient_c:
+            return None
         t = np.array([a for a, _ in self.efficiency_by_ambient_c])
         e = np.array([b for _, b in self.efficiency_by_ambient_c])
         return float(charger_efficiency(ambient_c, t, e))

@@ -169,6 +169,7 @@ charger:
     - [7030.0, 0.8938]
   loss_temperature_coefficient_per_k: 0.002
   reference_temperature_c: 23.0
+  curve_includes_base_load: true
 
 # Beyond the paper: what the car accepts while charging (evsim.charging).
 charging:
@@ -277,6 +278,7 @@ sources:
   charging.coulombic_efficiency: "coulombic efficiency of commercial Li-ion cells in high-precision coulometry, 0.999 and above (A. J. Smith, J. C. Burns, J. R. Dahn, Electrochem. Solid-State Lett. 13 (2010) A177); the paper's 95 % (battery.coulombic_efficiency) lumps the energy losses that the session counts in R0 and R1"
   charger.efficiency_by_grid_power_w: "no measurement of the i3's own charger is public: the generic on-board charger curve (data/components/onboard_charger_generic_curve.csv, the median of six measured chargers against their share of rated power, TransiEnt records of DTU measurements, BSD-3; tools/build_charger_curve.py) at the i3's 7.4 kW"
   charger.loss_temperature_coefficient_per_k: "evsim estimate: about half of an on-board charger's loss is conduction in copper and silicon, whose resistance rises 0.393 %/K (copper, IEC 60028) to 0.4-0.8 %/K (MOSFET on-resistance); 0.5 x 0.4 %/K = 0.2 %/K"
+  charger.curve_includes_base_load: "the measurements behind the generic curve are of whole production cars, from the grid to their battery (data/components/ac_charger_efficiency): at a 100 W grid request the Peugeot iOn's battery gets 0.9 W and the Renault Zoe R110's 3.5 W, and the Nissan Leaf loses 223 W at 1.4 kW, so the loss holds the car's own draw while it charges (control units, pump, 12 V); an AC session adds no charging.base_load_w on top (DC sessions do)"
   charger.reference_temperature_c: "the DTU laboratory measurements behind the curve, at room temperature (Sevdari et al., Sustainable Energy Technologies and Assessments 60 (2023) 103512), taken as 23 degC"
   charging.heater_off_above_c: "as charging.heater_w"
   charger.efficiency_by_ambient_c: "Argonne D3 BMW i3 (2014) recharges after the day's tests: DC energy used / AC wall energy = 18564/21053 at 22 degC, 18834/21538 at 35, 18025/20737 at 4, 17635/20527 at -4, 16626/20128 at -17 degC"

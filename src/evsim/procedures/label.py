@@ -3,9 +3,10 @@
 Each procedure drives its cycles on the dynamometer (the road load as set, climate
 control off, no Table 3 device) from a full charge (``battery.soc_full``) to
 depletion (:func:`evsim.simulation.depletion.range_to_depletion`), at its test mass
-(``body.test_mass_kg``) and test-cell temperature. Energy "from the wall" is the
-battery's discharge energy over the charger's efficiency at that temperature
-(``charger.efficiency_by_ambient_c``): the AC energy to recharge what was used.
+(``body.test_mass_kg``) and test-cell temperature. Energy "from the wall" is the AC
+energy to recharge what was used (:mod:`evsim.charging.recharge`): the car's measured
+recharge ratio at that temperature (``charger.efficiency_by_ambient_c``) where its file
+gives one, else a Level 2 charging session from the end SoC back to full.
 
 **EPA, 2-cycle method for BEVs** (40 CFR 600.116-12 (a) with SAE J1634): the
 single-cycle full-depletion test, UDDS and HWFET each repeated from full charge
@@ -72,8 +73,8 @@ def _wall_wh_per_km(r: RangeResult) -> float:
     s = r.summary
     if s["wall_wh_per_km"] is None:
         raise EvsimInputError(
-            "the certification figures need the charger's efficiency "
-            "(a 'charger' section with efficiency_by_ambient_c)",
+            "the certification figures need the recharge: a 'charger' section (its "
+            "efficiency_by_grid_power_w, or measured efficiency_by_ambient_c)",
             source=r.result.vehicle.origin,
             field="charger",
         )

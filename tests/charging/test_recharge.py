@@ -113,3 +113,15 @@ def test_a_charger_needs_a_curve_or_measured_ratios(tmp_path):
     msg = str(e.value)
     assert "efficiency_by_grid_power_w" in msg and "efficiency_by_ambient_c" in msg
     assert "car.yaml" in msg
+
+
+def test_a_pack_the_drive_left_hot_is_held_within_the_sessions_bounds(leaf):
+    # a run's own end temperature is no user's option: past 70 degC the recharge starts
+    # at 70 degC (the bound of --pack-temp-c) instead of refusing the run's summary
+    hot = recharge_session(leaf, 0.5, 0.9, 25.0, pack_temp_c=85.0)
+    at_bound = recharge_session(leaf, 0.5, 0.9, 25.0, pack_temp_c=70.0)
+    assert hot is not None and at_bound is not None
+    assert hot["pack_temp_start_c"] == 70.0
+    assert hot["wall_energy_wh"] == at_bound["wall_energy_wh"]
+    with pytest.raises(EvsimInputError, match="--pack-temp-c"):
+        charge(leaf, ChargeOptions(soc_from=0.5, soc_to=0.9, pack_temp_c=85.0))

@@ -97,11 +97,15 @@ def recharge_session(
     pack_temp_c : float, optional
         Pack temperature at the plug-in [degC]; None: the ambient.
     """
-    from .session import ChargeOptions, charge
+    from .session import TEMP_MAX_C, TEMP_MIN_C, ChargeOptions, charge
 
     ch = vehicle.charger
     if ch is None or not ch.efficiency_by_grid_power_w or soc_to <= soc_from:
         return None
+    if pack_temp_c is not None:
+        # a run's own end temperature, not a user's option: held within the session's
+        # bounds rather than refused (a pack the drive took past 70 degC)
+        pack_temp_c = min(max(pack_temp_c, TEMP_MIN_C), TEMP_MAX_C)
     opts = ChargeOptions(
         soc_from=soc_from,
         soc_to=soc_to,

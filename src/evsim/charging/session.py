@@ -22,6 +22,8 @@ if TYPE_CHECKING:
 MAX_SUPPLY_W = 1e6
 #: The longest session when no duration is given [s] (48 h: a slow charge of a large pack).
 MAX_SESSION_S = 48 * 3600.0
+#: The temperatures a session takes for its ambient and its pack at the start [degC].
+TEMP_MIN_C, TEMP_MAX_C = -60.0, 70.0
 #: The SoC whose time is reported as ``time_to_80_pct_s``.
 SOC_MARK = 0.8
 
@@ -224,8 +226,8 @@ def prepare(vehicle: Vehicle, opts: ChargeOptions) -> Prepared:
     ambient = vehicle.environment.ambient_c if opts.ambient_c is None else opts.ambient_c
     pack0 = ambient if opts.pack_temp_c is None else opts.pack_temp_c
     for option, x in (("--ambient-c", ambient), ("--pack-temp-c", pack0)):
-        if not (math.isfinite(x) and -60.0 <= x <= 70.0):
-            raise _bad("must be within -60..70 degC", option, x)
+        if not (math.isfinite(x) and TEMP_MIN_C <= x <= TEMP_MAX_C):
+            raise _bad(f"must be within {TEMP_MIN_C:g}..{TEMP_MAX_C:g} degC", option, x)
     kind, supply_dc_w, supply_kw, loss_dc, loss = _supply(vehicle, opts, ambient)
     cv = vehicle.compile()
     p = cv.params[0]

@@ -61,7 +61,8 @@ TOTALS = _layout(
     "battery_in_wh",
     "stored_wh",
     "battery_loss_wh",
-    "base_load_wh",
+    "base_load_wh",  # the car's own draw, the cabin's climate control in it
+    "cabin_wh",  # the cabin's climate control alone, electric
     "heater_wh",  # pack heater and cooler, electric
     "peak_wall_w",
     "time_to_mark_s",  # -1: not reached (or started above it)

@@ -2,13 +2,14 @@
 
 Each step, in order: the pack's state (resistance and the battery management's charge
 share at its temperature, eq T1-T4 tables), the cell's Thevenin elements at its SoC
-(eq 13-14), the loads on the HV bus while plugged in (base load, pack heater and cooler
-by their thermostats), the supply (the on-board charger's output at its grid limit, or
-the station's limit), the car's own limit (its DC curve against SoC, times the
-temperature share), the charge current (the smallest of: what the power left for the
-battery drives, eq 17; the voltage ceiling, eq C1; the SoC target, eq 18), the grid
-power that delivers it (the charger's loss against its output, eq C2), and the state
-carried on (RC pair eq 14, SoC eq 18 with the charge efficiency, pack heat eq T1-T3).
+(eq 13-14), the loads on the HV bus while plugged in (base load and the cabin's climate
+control, pack heater and cooler by their thermostats), the supply (the on-board
+charger's output at its grid limit, or the station's limit), the car's own limit (its
+DC curve against SoC, times the temperature share), the charge current (the smallest
+of: what the power left for the battery drives, eq 17; the voltage ceiling, eq C1; the
+SoC target, eq 18), the grid power that delivers it (the charger's loss against its
+output, eq C2), and the state carried on (RC pair eq 14, SoC eq 18 with the charge
+efficiency, pack heat eq T1-T3).
 """
 
 from __future__ import annotations
@@ -140,13 +141,16 @@ def charge_loop(
     loss_w: np.ndarray,
     curve_soc: np.ndarray,
     curve_w: np.ndarray,
+    cabin_w: np.ndarray,
     out: np.ndarray,
     tot,
 ) -> None:
     """Run a session: ``s`` one record of :data:`~evsim.charging.layouts.SESSION`,
-    ``out`` the per-step record (rows of :data:`~evsim.charging.layouts.CHANNELS`; one
-    row, overwritten, when only the totals are wanted), ``tot`` one record of
-    :data:`~evsim.charging.layouts.TOTALS`, filled in."""
+    ``cabin_w`` the cabin's climate-control draw per step [W] (its last value held on;
+    one 0 without one), ``out`` the per-step record (rows of
+    :data:`~evsim.charging.layouts.CHANNELS`; one row, overwritten, when only the totals
+    are wanted), ``tot`` one record of :data:`~evsim.charging.layouts.TOTALS`, filled
+    in."""
     s = s[0]
     tot = tot[0]
     dt = s.dt_s
@@ -172,7 +176,8 @@ def charge_loop(
         c1 = interp_at(cell_c1_f, j, w)
         decay = math.exp(-dt / (r1 * c1))
         thermal_w, pack_heat_w, heater_on, cooler_on = bus_loads_w(s, temp, heater_on, cooler_on)
-        loads_w = s.base_load_w + thermal_w
+        cabin = cabin_w[min(k, cabin_w.shape[0] - 1)]
+        loads_w = s.base_load_w + cabin + thermal_w
         want_w = min(s.supply_dc_w - loads_w, car_limit_w(s, curve_soc, curve_w, soc, share))
         i, on_ceiling = charge_current_a(s, soc, ocv, v1, r0, r1, decay, want_w, share)
         v_cell = terminal_voltage_v(ocv, r0, i, v1)
@@ -199,7 +204,8 @@ def charge_loop(
         tot.battery_in_wh += battery_w * h
         tot.stored_wh += stored_wh
         tot.battery_loss_wh += battery_w * h - stored_wh
-        tot.base_load_wh += s.base_load_w * h
+        tot.base_load_wh += (s.base_load_w + cabin) * h
+        tot.cabin_wh += cabin * h
         tot.heater_wh += thermal_w * h
         tot.peak_wall_w = max(tot.peak_wall_w, grid_w)
         if tot.time_to_mark_s < 0.0 and soc_next >= s.soc_mark:

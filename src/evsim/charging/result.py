@@ -25,11 +25,20 @@ class ChargeResult(ReportMapping):
     the car's inlet); it equals ``stored_energy_wh`` plus ``losses_wh`` by part:
     ``charger`` (the on-board charger; 0 on DC), ``battery`` (the cells' Joule heat and
     charge inefficiency), ``base_load`` (the car's own draw while plugged in) and
-    ``heater`` (pack heating and cooling). ``time_to_80_pct_s`` is None where the session
-    never reached 80 % (0 when it started there).
+    ``heater`` (pack heating and cooling). ``cabin_energy_wh`` is the part of
+    ``base_load`` the cabin's climate control drew (0 unless ``cabin_setpoint_c``).
+    ``time_to_80_pct_s`` is None where the session never reached 80 % (0 when it started
+    there).
     """
 
-    def __init__(self, vehicle: str, prep: Prepared, series: np.ndarray, tot: Any) -> None:
+    def __init__(
+        self,
+        vehicle: str,
+        prep: Prepared,
+        series: np.ndarray,
+        tot: Any,
+        cabin_setpoint_c: float | None = None,
+    ) -> None:
         self.series = series
         s = prep.session[0]
         duration = float(tot["time_s"])
@@ -55,6 +64,8 @@ class ChargeResult(ReportMapping):
             },
             "mean_power_kw": wall / duration * 3.6 if duration > 0.0 else 0.0,
             "peak_power_kw": float(tot["peak_wall_w"]) / 1e3,
+            "cabin_setpoint_c": cabin_setpoint_c,
+            "cabin_energy_wh": float(tot["cabin_wh"]),
             "pack_temp_start_c": float(s["pack_start_c"]),
             "pack_temp_end_c": float(tot["pack_temp_end_c"]),
             "time_to_80_pct_s": mark if mark >= 0.0 else None,
@@ -85,6 +96,11 @@ class ChargeResult(ReportMapping):
             f"  stored              {r['stored_energy_wh']:10.1f} Wh",
         ]
         lines += [f"  loss: {k:<13} {v:10.1f} Wh" for k, v in loss.items()]
+        if r["cabin_setpoint_c"] is not None:
+            lines.append(
+                f"    of it the cabin {r['cabin_energy_wh']:10.1f} Wh  (held at "
+                f"{r['cabin_setpoint_c']:g} degC)"
+            )
         lines += [
             f"  mean / peak power   {r['mean_power_kw']:6.2f} / {r['peak_power_kw']:.2f} kW",
             f"  pack temperature    {r['pack_temp_start_c']:6.1f} -> "

@@ -60,6 +60,13 @@ class ChargeOptions:
         A factor on the on-board charger's loss (a Monte Carlo draw; 1: as the vehicle).
     base_load_extra_w : float
         Added to the base load while plugged in (the total at least 0) [W].
+    cabin_setpoint_c : float, optional
+        Hold the cabin at this set point while plugged in (preconditioning, or someone
+        waiting in the car): the vehicle's climate-control model at standstill
+        (:mod:`evsim.physics.hvac`) from a cabin soaked at the ambient, its draw in the
+        base load [degC]; None: the climate control off.
+    solar_w_per_m2 : float, optional
+        Sun on the glazing while the cabin is held [W/m2]; None: none.
     """
 
     soc_from: float | Literal["empty"] = "empty"
@@ -75,6 +82,8 @@ class ChargeOptions:
     record: bool = True
     charger_loss_scale: float = 1.0
     base_load_extra_w: float = 0.0
+    cabin_setpoint_c: float | None = None
+    solar_w_per_m2: float | None = None
 
 
 @dataclass(frozen=True)
@@ -237,6 +246,7 @@ def prepare(vehicle: Vehicle, opts: ChargeOptions) -> Prepared:
     duration = opts.duration_s if opts.duration_s is not None else MAX_SESSION_S
     _check_steps(duration, opts)
     curve_soc, curve_w = _dc_curve(vehicle)
+    cabin_w = _cabin_w(vehicle, opts, ambient, duration)
     session = record(
         SESSION,
         dt_s=opts.dt_s,
@@ -286,8 +296,53 @@ def prepare(vehicle: Vehicle, opts: ChargeOptions) -> Prepared:
         np.ascontiguousarray(loss),
         curve_soc,
         curve_w,
+        cabin_w,
     )
     return Prepared(session, tables, kind, supply_kw)
+
+
+#: The climate control's own step while the cabin is held [s] (its trace is averaged
+#: onto the session's steps): the drive's cabin model is stepped at a second or less.
+CABIN_DT_S = 1.0
+
+
+def _cabin_w(
+    vehicle: Vehicle, opts: ChargeOptions, ambient_c: float, duration_s: float
+) -> np.ndarray:
+    """The cabin's climate-control draw per session step [W] (``opts.cabin_setpoint_c``;
+    one 0 without it): the vehicle's climate model at standstill from a cabin soaked at
+    the ambient (:func:`evsim.simulation.climate.hvac_trace_w`), stepped at
+    :data:`CABIN_DT_S` and averaged onto the session's steps."""
+    if opts.cabin_setpoint_c is None:
+        if opts.solar_w_per_m2 is not None:
+            raise _bad(
+                "needs --cabin-setpoint-c (the sun matters to a held cabin)",
+                "--solar-w-per-m2",
+                opts.solar_w_per_m2,
+            )
+        return np.zeros(1)
+    from ..simulation.climate import hvac_trace_w
+    from ..simulation.options import CABIN_SETPOINT_C, MAX_SOLAR_W_PER_M2, RunOptions
+
+    lo, hi = CABIN_SETPOINT_C
+    t = opts.cabin_setpoint_c
+    if not (math.isfinite(t) and lo <= t <= hi):
+        raise _bad(f"must be within {lo:g}..{hi:g} degC", "--cabin-setpoint-c", t)
+    sun = opts.solar_w_per_m2
+    if sun is not None and not (math.isfinite(sun) and 0.0 <= sun <= MAX_SOLAR_W_PER_M2):
+        raise _bad(f"must be within 0..{MAX_SOLAR_W_PER_M2:g} W/m2", "--solar-w-per-m2", sun)
+    dt = opts.dt_s
+    steps = math.ceil(duration_s / dt - 1e-9)
+    fine = min(dt, CABIN_DT_S)
+    n = math.ceil(steps * dt / fine) + 1
+    power, _ = hvac_trace_w(
+        vehicle, np.full(n, ambient_c), fine, t, options=RunOptions(solar_w_per_m2=sun)
+    )
+    # the mean over each session step: the trace's energy at the step boundaries
+    energy_j = np.concatenate(([0.0], np.cumsum(power[:-1]) * fine))
+    t_fine = np.arange(n) * fine
+    at = np.interp(np.arange(steps + 1) * dt, t_fine, energy_j)
+    return np.ascontiguousarray(np.diff(at) / dt)
 
 
 def _check_steps(duration_s: float, opts: ChargeOptions) -> None:
@@ -371,7 +426,7 @@ def charge(vehicle: Vehicle, options: ChargeOptions | None = None) -> ChargeResu
     opts = options or ChargeOptions()
     prep = prepare(vehicle, opts)
     out, tot = run_prepared(prep, opts.record)
-    return ChargeResult(vehicle.name, prep, out, tot[0])
+    return ChargeResult(vehicle.name, prep, out, tot[0], opts.cabin_setpoint_c)
 
 
 def charge_to(

@@ -58,6 +58,18 @@ def _arguments(p: argparse.ArgumentParser) -> None:
         action="store_true",
         help="heat the pack toward charging.precondition_c during the session",
     )
+    p.add_argument(
+        "--cabin-setpoint-c",
+        default=None,
+        metavar="C",
+        help="hold the cabin at this set point while plugged in (default: climate off)",
+    )
+    p.add_argument(
+        "--solar-w-per-m2",
+        default=None,
+        metavar="G",
+        help="sun on the glazing while the cabin is held (default: none)",
+    )
     p.add_argument("--dt", default="1", metavar="S", help="time step, s (default 1)")
     p.add_argument(
         "--samples",
@@ -102,6 +114,8 @@ def _cmd_charge(args: argparse.Namespace) -> int:
         ambient_c=_opt(args.ambient_c, "--ambient-c"),
         pack_temp_c=_opt(args.pack_temp_c, "--pack-temp-c"),
         precondition=args.precondition,
+        cabin_setpoint_c=_opt(args.cabin_setpoint_c, "--cabin-setpoint-c"),
+        solar_w_per_m2=_opt(args.solar_w_per_m2, "--solar-w-per-m2"),
         dt_s=a.float_arg(args.dt, "--dt"),
         record=bool(args.trace or args.plot or args.html),
     )

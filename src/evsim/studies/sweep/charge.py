@@ -42,6 +42,8 @@ CHARGE_KEYS = {
     "duration_s": "duration_s",
     "energy_wh": "energy_wh",
     "precondition": "precondition",
+    "cabin_setpoint_c": "cabin_setpoint_c",
+    "solar_w_per_m2": "solar_w_per_m2",
     "dt_s": "dt_s",
 }
 
@@ -56,6 +58,8 @@ _OPTION_KEYS = {
     "--duration-s": "duration_s",
     "--energy-wh": "energy_wh",
     "--precondition": "precondition",
+    "--cabin-setpoint-c": "cabin_setpoint_c",
+    "--solar-w-per-m2": "solar_w_per_m2",
     "--dt": "dt_s",
 }
 

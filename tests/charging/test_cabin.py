@@ -20,9 +20,9 @@ def i3():
     return evsim.load_vehicle("bmw-i3-2014-bev")
 
 
-def _held(i3, duration_s: float, **kw) -> dict:
+def _held(i3, duration_s: float, ac_kw: float = 7.4, **kw) -> dict:
     opts = ChargeOptions(
-        soc_from=0.06, soc_to=1.0, ac_kw=7.4, ambient_c=-10.0, duration_s=duration_s, **kw
+        soc_from=0.06, soc_to=1.0, ac_kw=ac_kw, ambient_c=-10.0, duration_s=duration_s, **kw
     )
     return charge(i3, opts).summary
 
@@ -94,3 +94,22 @@ def test_cli_cabin_bad_input(run_cli, one_line_error, args, needles):
     proc = run_cli("charge", "--from", "0.5", "--to", "0.6", *args)
     assert proc.returncode == 1
     one_line_error(proc.stderr, *needles)
+
+
+def test_the_held_cabin_is_followed_for_six_hours_then_held(i3):
+    # beyond CABIN_HORIZON_S (6 h) the loop holds the settled draw: at 5 kW from the wall
+    # (about 1.7 kW left for the battery) a 7 h session is still charging, and its seventh
+    # hour draws the steady 2736.93 W of the test above (rel 1e-3); a 600 s step over
+    # 40 h allocates no more than 6 h of the cabin's draw (36 steps)
+    from evsim.charging.session import CABIN_HORIZON_S, prepare
+
+    assert CABIN_HORIZON_S == 6 * 3600.0
+    six, seven = (_held(i3, d * 3600.0, ac_kw=5.0, cabin_setpoint_c=21.0) for d in (6, 7))
+    assert six["stop_reason"] == seven["stop_reason"] == "duration"
+    steady_w = (40.0 + 0.048 * CP_AIR_J_PER_KG_K) * 31.0
+    assert seven["cabin_energy_wh"] - six["cabin_energy_wh"] == pytest.approx(steady_w, rel=1e-3)
+    long = prepare(
+        i3,
+        ChargeOptions(soc_from=0.5, duration_s=40 * 3600.0, dt_s=600.0, cabin_setpoint_c=21.0),
+    )
+    assert long.tables[-1].shape == (36,)

@@ -304,6 +304,10 @@ def prepare(vehicle: Vehicle, opts: ChargeOptions) -> Prepared:
 #: The climate control's own step while the cabin is held [s] (its trace is averaged
 #: onto the session's steps): the drive's cabin model is stepped at a second or less.
 CABIN_DT_S = 1.0
+#: How long the held cabin's draw is followed [s]; beyond, its last value holds: at a
+#: constant ambient the cabin and its interior settle within an hour (the slowest, an
+#: interior of ~100 kJ/K on ~40 W/K, in about 2500 s), and the work stays bounded.
+CABIN_HORIZON_S = 6 * 3600.0
 
 
 def _cabin_w(
@@ -312,7 +316,8 @@ def _cabin_w(
     """The cabin's climate-control draw per session step [W] (``opts.cabin_setpoint_c``;
     one 0 without it): the vehicle's climate model at standstill from a cabin soaked at
     the ambient (:func:`evsim.simulation.climate.hvac_trace_w`), stepped at
-    :data:`CABIN_DT_S` and averaged onto the session's steps."""
+    :data:`CABIN_DT_S` and averaged onto the session's steps, over the first
+    :data:`CABIN_HORIZON_S` (the loop holds the last value beyond)."""
     if opts.cabin_setpoint_c is None:
         if opts.solar_w_per_m2 is not None:
             raise _bad(
@@ -332,7 +337,7 @@ def _cabin_w(
     if sun is not None and not (math.isfinite(sun) and 0.0 <= sun <= MAX_SOLAR_W_PER_M2):
         raise _bad(f"must be within 0..{MAX_SOLAR_W_PER_M2:g} W/m2", "--solar-w-per-m2", sun)
     dt = opts.dt_s
-    steps = math.ceil(duration_s / dt - 1e-9)
+    steps = math.ceil(min(duration_s, CABIN_HORIZON_S) / dt - 1e-9)
     fine = min(dt, CABIN_DT_S)
     n = math.ceil(steps * dt / fine) + 1
     power, _ = hvac_trace_w(

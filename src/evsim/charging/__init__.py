@@ -9,6 +9,8 @@ module             what it holds
 ``loop``           the compiled time loop and its step functions
 ``layouts``        the records the loop reads and writes
 ``result``         :class:`ChargeResult` (the result protocol)
+``recharge``       the recharge after a run: the car's measured ratio, else a Level 2
+                   session from the run's end SoC back to its start
 =================  ==================================================================
 
 See ``docs/charging.md`` for the physics and the sources.

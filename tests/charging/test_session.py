@@ -54,11 +54,12 @@ def test_ac_session_by_hand(i3_constant):
     ambient=st.floats(-25.0, 40.0),
     dc=st.booleans(),
     dt=st.sampled_from([1.0, 5.0, 20.0]),
+    cabin=st.one_of(st.none(), st.floats(5.0, 35.0)),
 )
-def test_books_close(i3, soc0, span, kw, ambient, dc, dt):
+def test_books_close(i3, soc0, span, kw, ambient, dc, dt, cabin):
     # wall = stored + losses by part within 0.1 %, with the stored energy from the cell
     # table's OCV integral between the SoCs reached (evsim.physics.battery.stored_energy_wh),
-    # not from the loop's own sum
+    # not from the loop's own sum; with the cabin held or not (its draw in the base load)
     soc1 = min(soc0 + span, 1.0)
     opts = ChargeOptions(
         soc_from=soc0,
@@ -68,6 +69,7 @@ def test_books_close(i3, soc0, span, kw, ambient, dc, dt):
         ambient_c=ambient,
         dt_s=dt,
         record=False,
+        cabin_setpoint_c=cabin,
     )
     r = charge(i3, opts)
     grid, cell = read_cell_table(i3.resolve(i3.battery.cell_table))
@@ -84,6 +86,7 @@ def test_books_close(i3, soc0, span, kw, ambient, dc, dt):
     assert r["stored_energy_wh"] == pytest.approx(stored, rel=1e-3, abs=1e-6)
     assert min(r["losses_wh"].values()) >= -1e-9
     assert r["soc_end"] <= soc1 + 1e-9
+    assert 0.0 <= r["cabin_energy_wh"] <= r["losses_wh"]["base_load"] + 1e-9
 
 
 def test_cc_cv_holds_the_voltage_ceiling_and_tapers(i3):

@@ -24,8 +24,6 @@ on-disk cache can never serve a loop compiled for another layout (and
 :mod:`evsim.jit.cache` keys the cache on the source of every compiled module).
 """
 
-from __future__ import annotations
-
 from typing import NamedTuple
 
 import numpy as np

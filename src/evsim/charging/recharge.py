@@ -148,16 +148,29 @@ def recharge_after(
     ch = vehicle.charger
     if ch is None:
         return None
-    drawn = battery_energy_wh > 0.0
     if ch.measured:
         eta = ch.efficiency(ambient_c)
         assert eta is not None
         return Recharge("measured", wall_energy_wh(battery_energy_wh, eta), eta)
     session = recharge_session(vehicle, soc_end, soc_start, ambient_c, pack_temp_c)
-    if session is None or not drawn:
+    return from_session(battery_energy_wh, session)
+
+
+def from_session(battery_energy_wh: float, session: ChargeResult | None) -> Recharge:
+    """The recharge of a run that drew ``battery_energy_wh`` (DC, net) by ``session``
+    (:func:`recharge_session`; None: nothing to put back): its wall energy, and the DC
+    drawn over it as the ratio (None where the run drew nothing)."""
+    if session is None or battery_energy_wh <= 0.0:
         return Recharge("session", 0.0, None, session)
     wall = float(session.figures["wall_energy_wh"])
     return Recharge("session", wall, battery_energy_wh / wall if wall > 0.0 else None, session)
 
 
-__all__ = ["LEVEL2_AC_KW", "RECHARGE_DT_S", "Recharge", "recharge_after", "recharge_session"]
+__all__ = [
+    "LEVEL2_AC_KW",
+    "RECHARGE_DT_S",
+    "Recharge",
+    "from_session",
+    "recharge_after",
+    "recharge_session",
+]

@@ -327,15 +327,14 @@ def _cabin_w(
             )
         return np.zeros(1)
     from ..simulation.climate import hvac_trace_w
-    from ..simulation.options import CABIN_SETPOINT_C, MAX_SOLAR_W_PER_M2, RunOptions
+    from ..simulation.options import RunOptions, option_specs
 
-    lo, hi = CABIN_SETPOINT_C
-    t = opts.cabin_setpoint_c
-    if not (math.isfinite(t) and lo <= t <= hi):
-        raise _bad(f"must be within {lo:g}..{hi:g} degC", "--cabin-setpoint-c", t)
-    sun = opts.solar_w_per_m2
-    if sun is not None and not (math.isfinite(sun) and 0.0 <= sun <= MAX_SOLAR_W_PER_M2):
-        raise _bad(f"must be within 0..{MAX_SOLAR_W_PER_M2:g} W/m2", "--solar-w-per-m2", sun)
+    t, sun = opts.cabin_setpoint_c, opts.solar_w_per_m2
+    specs = option_specs()  # the run options' own bounds and messages
+    for name, value in (("cabin_setpoint_c", t), ("solar_w_per_m2", sun)):
+        spec = specs[name]
+        if not spec.valid(value):
+            raise _bad(spec.error(value), spec.flag or name, value)
     dt = opts.dt_s
     steps = math.ceil(min(duration_s, CABIN_HORIZON_S) / dt - 1e-9)
     fine = min(dt, CABIN_DT_S)

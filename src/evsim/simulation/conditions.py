@@ -98,9 +98,6 @@ class Conditions:
     road_rolling_factor: float
     wind_mps: float
     wind_deg: float | None
-    #: The car's measured recharge ratio at the mean ambient (None: no charger, or none
-    #: measured: a charging session finds the wall energy, :mod:`evsim.charging.recharge`).
-    charger_efficiency: float | None
 
     @property
     def ambient_given(self) -> bool:
@@ -140,7 +137,6 @@ def resolve_conditions(
     on_road = amb.given and not cycle.dynamometer  # a dyno applies its road load as set
     tyres = options.tyres or cycle.tyres or "summer"
     road = options.road or cycle.road or "dry"
-    charger = vehicle.charger
     altitude = options.altitude_m
     if altitude is None:  # the trip's logged elevation, else the vehicle's
         altitude = vehicle.environment.altitude_m if cycle.altitude_m is None else cycle.altitude_m
@@ -163,5 +159,4 @@ def resolve_conditions(
         road_rolling_factor=road_rolling_factor(tyres, road),
         wind_mps=float(options.wind_mps),
         wind_deg=options.wind_deg,
-        charger_efficiency=charger.efficiency(amb.mean_c) if charger is not None else None,
     )

@@ -133,22 +133,17 @@ class RangeResult(Reportable):
         ``battery_energy_in_wh`` and ``losses_wh`` by part; also where the wall energy
         comes from the car's measured ratios, to set the physics beside them. None for
         a car without an on-board charger curve."""
-        from ..charging.recharge import Recharge, recharge_session
+        from ..charging.recharge import from_session, recharge_session
 
         res = self.result
         rc = res.recharge
-        session = rc.session if rc is not None and rc.source == "session" else None
-        if session is None:
-            c = res.conditions
-            ambient = res.vehicle.environment.ambient_c if c.ambient_c is None else c.ambient_c
-            pack = res.thermal_summary["pack_temp_end_c"]
-            session = recharge_session(res.vehicle, self.soc_end, self.soc_start, ambient, pack)
+        if rc is not None and rc.source == "session":
+            session = rc.session
+        else:
+            session = recharge_session(res.vehicle, self.soc_end, self.soc_start, *res.plug_in)
         if session is None:
             return None
-        wall = float(session.figures["wall_energy_wh"])
-        e = res.battery_energy_wh
-        ratio = e / wall if e > 0.0 and wall > 0.0 else None
-        return Recharge("session", wall, ratio, session).summary
+        return from_session(res.battery_energy_wh, session).summary
 
     @cached_property
     def summary(self) -> dict[str, Any]:

@@ -88,7 +88,7 @@ class Result(Reportable):
     #: The run's totals, one record of :data:`evsim.core.layouts.TOTALS`.
     totals: np.void
     #: What the run's conditions were resolved to (ambient, set point, start
-    #: temperatures, tyres and road, charger efficiency...).
+    #: temperatures, tyres and road...).
     conditions: Conditions
     aux_devices: list[str] = field(default_factory=list)
     aux_device_power_w: float = 0.0
@@ -161,6 +161,15 @@ class Result(Reportable):
             return 0.0
         return float(np.sum(self.hvac_power_w[:-1]) * self.dt_s / J_PER_WH)
 
+    @property
+    def plug_in(self) -> tuple[float, float | None]:
+        """The ambient of the recharge after the run and the pack's temperature at the
+        plug-in [degC]: the run's ambient (else the vehicle's) and the pack as the drive
+        left it (None without a pack heat balance: the ambient)."""
+        c = self.conditions
+        ambient = self.vehicle.environment.ambient_c if c.ambient_c is None else c.ambient_c
+        return ambient, self.thermal_summary["pack_temp_end_c"]
+
     @cached_property
     def recharge(self) -> Recharge | None:
         """The recharge that puts back what the run drew (:mod:`evsim.charging.recharge`):
@@ -168,11 +177,8 @@ class Result(Reportable):
         from the end SoC back to the start; None if the vehicle has no charger."""
         from ..charging.recharge import recharge_after
 
-        c = self.conditions
-        ambient = self.vehicle.environment.ambient_c if c.ambient_c is None else c.ambient_c
-        pack = self.thermal_summary["pack_temp_end_c"]
         return recharge_after(
-            self.vehicle, self.battery_energy_wh, self.soc_end, self.soc_start, ambient, pack
+            self.vehicle, self.battery_energy_wh, self.soc_end, self.soc_start, *self.plug_in
         )
 
     @property

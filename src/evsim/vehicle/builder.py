@@ -792,14 +792,16 @@ def _charging(
     ref = ref_car.get("charging") or {}
     if not ref:
         return {}
-    k = thermal["heat_capacity_j_per_k"] / ref_car["battery_thermal"]["heat_capacity_j_per_k"]
-    out = {key: ref[key] for key in ("heater_on_below_c", "heater_off_above_c", "cutoff_c_rate")}
-    out["heater_w"] = round(ref["heater_w"] * k, 1)
-    for key in out:
-        src[f"charging.{key}"] = f"as {ref_name}: {ref_src.get(f'charging.{key}', '')}"
+    ratio = thermal["heat_capacity_j_per_k"] / ref_car["battery_thermal"]["heat_capacity_j_per_k"]
+    copied = ("heater_on_below_c", "heater_off_above_c", "cutoff_c_rate")
+    out = {key: ref[key] for key in copied}
+    src.update(
+        {f"charging.{k}": f"as {ref_name}: {ref_src.get(f'charging.{k}', '')}" for k in copied}
+    )
+    out["heater_w"] = round(ref["heater_w"] * ratio, 1)
     src["charging.heater_w"] = (
         f"evsim builder: the reference car's pack heater while plugged in ({ref['heater_w']:g} W) "
-        f"x this pack's heat capacity / the reference's ({k:.3f}), the same warm-up"
+        f"x this pack's heat capacity / the reference's ({ratio:.3f}), the same warm-up"
     )
     return out
 
